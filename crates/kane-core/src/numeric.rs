@@ -1,0 +1,301 @@
+//! Numeric linear vehicle models: the hand-off from the symbolic engine to any simulator.
+//!
+//! A [`LinearVehicle`] is the linearized pitch-plane vehicle about its static equilibrium:
+//!
+//! ```text
+//! M q'' + C q' + K q = sum_i g_i (k_i w_i + c_i w_i')
+//! ```
+//!
+//! where `q` are the independent coordinates (displacements positive **upward**, pitch positive
+//! nose-down, SI units and radians), `w_i` is the elevation of the surface under tyre `i`
+//! (road profile plus bridge deflection, positive upward, measured from the static reference)
+//! and `g_i` is the tyre's [`Contact::coupling`] row: the tyre-top displacement is `g_i . q`.
+//! The tyre springs are already inside `K` and `C` (as `k_i g_i g_i^T`).
+//!
+//! The force that tyre `i` puts on the deck, compression positive, is
+//! `W_i + k_i (w_i - g_i.q) + c_i (w_i' - g_i.q')`, with `W_i` the static load.
+
+use nalgebra::{DMatrix, DVector, SymmetricEigen};
+use serde::{Deserialize, Serialize};
+
+/// One tyre (or group of tyres on one axle) in contact with the road.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Contact {
+    /// Name of the axle this tyre belongs to.
+    pub axle: String,
+    /// Index of the DOF that is the tyre top, when the tyre hangs under one DOF (an axle mass);
+    /// `None` when the tyre sits directly under a body point (a combination of DOFs).
+    pub dof: Option<usize>,
+    /// Tyre-top displacement as a combination of the DOFs: `z_top = coupling . q`.
+    pub coupling: Vec<f64>,
+    /// Distance behind the front axle, in m (0 for the front axle, positive rearwards).
+    pub offset_m: f64,
+    /// Tyre vertical stiffness, N/m.
+    pub tyre_stiffness: f64,
+    /// Tyre vertical damping, N s/m.
+    pub tyre_damping: f64,
+    /// Static wheel force on the road, N (compression positive).
+    pub static_load_n: f64,
+}
+
+/// A linear vehicle model ready to be coupled to a structure.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct LinearVehicle {
+    /// Model name.
+    pub name: String,
+    /// Names of the independent coordinates, in matrix order (e.g. `tractor.bounce`).
+    pub dofs: Vec<String>,
+    /// Mass matrix, SI.
+    pub mass: DMatrix<f64>,
+    /// Damping matrix, SI (tyre damping included).
+    pub damping: DMatrix<f64>,
+    /// Stiffness matrix, SI (tyre stiffness included).
+    pub stiffness: DMatrix<f64>,
+    /// One entry per tyre, front to rear.
+    pub contacts: Vec<Contact>,
+}
+
+/// Why a numeric vehicle model is unusable.
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum NumericError {
+    /// Matrices of the wrong size.
+    #[error("matrix `{name}` is {rows}x{cols}, expected {n}x{n}")]
+    Shape {
+        /// Which matrix.
+        name: &'static str,
+        /// Its rows.
+        rows: usize,
+        /// Its columns.
+        cols: usize,
+        /// The number of DOFs.
+        n: usize,
+    },
+    /// A non-finite entry.
+    #[error("matrix `{name}` has a non-finite entry at ({row}, {col})")]
+    NonFinite {
+        /// Which matrix.
+        name: &'static str,
+        /// Row.
+        row: usize,
+        /// Column.
+        col: usize,
+    },
+    /// The mass matrix is not symmetric positive definite.
+    #[error("the mass matrix is not symmetric positive definite")]
+    MassNotPositiveDefinite,
+    /// The stiffness matrix has a zero or negative mode: the vehicle is a mechanism.
+    #[error(
+        "the stiffness matrix is singular: the mode dominated by `{dof}` is unrestrained (a mechanism; give that unit axles or a hitch)"
+    )]
+    Mechanism {
+        /// The DOF with the largest share of the unrestrained mode.
+        dof: String,
+    },
+    /// A contact refers to DOFs that do not exist.
+    #[error("contact on axle `{axle}` has a coupling row of length {len}, expected {n}")]
+    ContactShape {
+        /// Axle name.
+        axle: String,
+        /// Length given.
+        len: usize,
+        /// Number of DOFs.
+        n: usize,
+    },
+}
+
+/// Natural frequencies and mass-normalized mode shapes.
+#[derive(Clone, Debug)]
+pub struct Modes {
+    /// Undamped natural frequencies, Hz, ascending.
+    pub frequencies_hz: Vec<f64>,
+    /// Mode shapes as columns, mass-normalized (`phi^T M phi = I`), same order.
+    pub shapes: DMatrix<f64>,
+}
+
+impl LinearVehicle {
+    /// Number of degrees of freedom.
+    pub fn ndof(&self) -> usize {
+        self.dofs.len()
+    }
+
+    /// Sum of the static wheel forces, N.
+    pub fn total_static_load(&self) -> f64 {
+        self.contacts.iter().map(|c| c.static_load_n).sum()
+    }
+
+    /// Check sizes, finiteness, and that `M` is positive definite and `K` is not singular.
+    pub fn validate(&self) -> Result<(), NumericError> {
+        let n = self.ndof();
+        for (name, m) in [
+            ("mass", &self.mass),
+            ("damping", &self.damping),
+            ("stiffness", &self.stiffness),
+        ] {
+            if m.nrows() != n || m.ncols() != n {
+                return Err(NumericError::Shape {
+                    name,
+                    rows: m.nrows(),
+                    cols: m.ncols(),
+                    n,
+                });
+            }
+            for row in 0..n {
+                for col in 0..n {
+                    if !m[(row, col)].is_finite() {
+                        return Err(NumericError::NonFinite { name, row, col });
+                    }
+                }
+            }
+        }
+        for c in &self.contacts {
+            if c.coupling.len() != n {
+                return Err(NumericError::ContactShape {
+                    axle: c.axle.clone(),
+                    len: c.coupling.len(),
+                    n,
+                });
+            }
+        }
+        self.modes().map(|_| ())
+    }
+
+    /// Solve the generalized symmetric eigenproblem `K phi = omega^2 M phi`.
+    pub fn modes(&self) -> Result<Modes, NumericError> {
+        let l = self
+            .mass
+            .clone()
+            .cholesky()
+            .ok_or(NumericError::MassNotPositiveDefinite)?;
+        let l_inv = l
+            .l()
+            .try_inverse()
+            .ok_or(NumericError::MassNotPositiveDefinite)?;
+        let a = &l_inv * &self.stiffness * l_inv.transpose();
+        let a = (&a + a.transpose()) * 0.5;
+        let eig = SymmetricEigen::new(a);
+        let mut order: Vec<usize> = (0..self.ndof()).collect();
+        order.sort_by(|&i, &j| eig.eigenvalues[i].total_cmp(&eig.eigenvalues[j]));
+        let scale = self.stiffness.amax().max(1.0) / self.mass.amax().max(1e-300);
+        let mut frequencies_hz = Vec::with_capacity(order.len());
+        let mut shapes = DMatrix::zeros(self.ndof(), self.ndof());
+        for (k, &i) in order.iter().enumerate() {
+            let lambda = eig.eigenvalues[i];
+            let phi: DVector<f64> = l_inv.transpose() * eig.eigenvectors.column(i);
+            if lambda <= 1e-9 * scale {
+                let dof = phi.iamax();
+                return Err(NumericError::Mechanism {
+                    dof: self.dofs[dof].clone(),
+                });
+            }
+            frequencies_hz.push(lambda.sqrt() / (2.0 * std::f64::consts::PI));
+            shapes.set_column(k, &phi);
+        }
+        Ok(Modes {
+            frequencies_hz,
+            shapes,
+        })
+    }
+
+    /// The tyre-input matrices `(K_w, C_w)`: column `i` is `g_i k_i` and `g_i c_i`, so that the
+    /// vehicle's right-hand side is `K_w w + C_w w'`.
+    pub fn input_matrices(&self) -> (DMatrix<f64>, DMatrix<f64>) {
+        let n = self.ndof();
+        let mut kw = DMatrix::zeros(n, self.contacts.len());
+        let mut cw = DMatrix::zeros(n, self.contacts.len());
+        for (i, c) in self.contacts.iter().enumerate() {
+            for j in 0..n {
+                kw[(j, i)] = c.coupling[j] * c.tyre_stiffness;
+                cw[(j, i)] = c.coupling[j] * c.tyre_damping;
+            }
+        }
+        (kw, cw)
+    }
+
+    /// The documented JSON exchange form (see `docs/json.md`): `dofs`, `mass`, `damping`,
+    /// `stiffness` as row-major arrays of arrays, and `contacts`.
+    pub fn to_json_value(&self) -> JsonVehicle {
+        let rows = |m: &DMatrix<f64>| -> Vec<Vec<f64>> {
+            (0..m.nrows())
+                .map(|r| (0..m.ncols()).map(|c| m[(r, c)]).collect())
+                .collect()
+        };
+        JsonVehicle {
+            name: self.name.clone(),
+            dofs: self.dofs.clone(),
+            mass: rows(&self.mass),
+            damping: rows(&self.damping),
+            stiffness: rows(&self.stiffness),
+            contacts: self.contacts.clone(),
+        }
+    }
+}
+
+/// Serializable exchange form of a [`LinearVehicle`] (row-major nested arrays).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct JsonVehicle {
+    /// Model name.
+    pub name: String,
+    /// DOF names.
+    pub dofs: Vec<String>,
+    /// Mass matrix rows.
+    pub mass: Vec<Vec<f64>>,
+    /// Damping matrix rows.
+    pub damping: Vec<Vec<f64>>,
+    /// Stiffness matrix rows.
+    pub stiffness: Vec<Vec<f64>>,
+    /// Contacts, front to rear.
+    pub contacts: Vec<Contact>,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn two_dof() -> LinearVehicle {
+        // Quarter car: body (index 0) on suspension, axle (index 1) on tyre.
+        let (mb, ma, ks, kt) = (400.0, 40.0, 2.0e4, 2.0e5);
+        LinearVehicle {
+            name: "quarter".into(),
+            dofs: vec!["body".into(), "axle".into()],
+            mass: DMatrix::from_row_slice(2, 2, &[mb, 0.0, 0.0, ma]),
+            damping: DMatrix::zeros(2, 2),
+            stiffness: DMatrix::from_row_slice(2, 2, &[ks, -ks, -ks, ks + kt]),
+            contacts: vec![Contact {
+                axle: "axle".into(),
+                dof: Some(1),
+                coupling: vec![0.0, 1.0],
+                offset_m: 0.0,
+                tyre_stiffness: kt,
+                tyre_damping: 0.0,
+                static_load_n: (mb + ma) * 9.81,
+            }],
+        }
+    }
+
+    #[test]
+    fn quarter_car_frequencies_match_the_closed_form() {
+        // det(K - w^2 M) = 0 for the 2x2 case, solved by hand:
+        // mb ma w^4 - (mb (ks+kt) + ma ks) w^2 + ks kt = 0.
+        let v = two_dof();
+        let (mb, ma, ks, kt) = (400.0f64, 40.0f64, 2.0e4f64, 2.0e5f64);
+        let b = mb * (ks + kt) + ma * ks;
+        let disc = (b * b - 4.0 * mb * ma * ks * kt).sqrt();
+        let w1 = ((b - disc) / (2.0 * mb * ma)).sqrt() / (2.0 * std::f64::consts::PI);
+        let w2 = ((b + disc) / (2.0 * mb * ma)).sqrt() / (2.0 * std::f64::consts::PI);
+        let modes = v.modes().unwrap();
+        approx::assert_relative_eq!(modes.frequencies_hz[0], w1, max_relative = 1e-12);
+        approx::assert_relative_eq!(modes.frequencies_hz[1], w2, max_relative = 1e-12);
+        let orth = modes.shapes.transpose() * &v.mass * &modes.shapes;
+        approx::assert_relative_eq!(orth, DMatrix::identity(2, 2), epsilon = 1e-10);
+    }
+
+    #[test]
+    fn singular_stiffness_names_the_free_dof() {
+        let mut v = two_dof();
+        v.stiffness = DMatrix::from_row_slice(2, 2, &[0.0, 0.0, 0.0, 1.0e5]);
+        assert_eq!(
+            v.validate(),
+            Err(NumericError::Mechanism { dof: "body".into() })
+        );
+    }
+}
