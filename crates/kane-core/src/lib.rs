@@ -3,3 +3,4 @@
 
 #[cfg(feature = "numeric")]
 pub mod numeric;
+pub mod sym;
