@@ -56,7 +56,7 @@ pub struct LinearVehicle {
 }
 
 /// Why a numeric vehicle model is unusable.
-#[derive(Debug, thiserror::Error, PartialEq)]
+#[derive(Debug, Clone, thiserror::Error, PartialEq)]
 pub enum NumericError {
     /// Matrices of the wrong size.
     #[error("matrix `{name}` is {rows}x{cols}, expected {n}x{n}")]
@@ -298,4 +298,95 @@ mod tests {
             Err(NumericError::Mechanism { dof: "body".into() })
         );
     }
+}
+
+/// Names that go with a derivation's numeric outputs (see
+/// [`OutputLayout`](crate::lower::OutputLayout)). Generated code holds one as a `static`.
+#[derive(Copy, Clone, Debug)]
+pub struct VehicleLayout<'a> {
+    /// Model name.
+    pub name: &'a str,
+    /// DOF names.
+    pub dofs: &'a [&'a str],
+    /// Per contact (axle declaration order): axle name and its DOF, if suspended.
+    pub axles: &'a [(&'a str, Option<usize>)],
+}
+
+/// Build a [`LinearVehicle`] from evaluated outputs: matrices, tyre couplings (`K_w` column over
+/// `k_t`), contacts sorted front to rear with offsets behind the front axle, and static loads
+/// from the chosen source. Shared by the run-time path and macro-generated code, so both give
+/// the same vehicle from the same numbers.
+pub fn assemble(
+    layout: &VehicleLayout<'_>,
+    out: &[f64],
+    loads: crate::model::StaticLoads,
+) -> Result<LinearVehicle, NumericError> {
+    let n = layout.dofs.len();
+    let nc = layout.axles.len();
+    let shape = crate::lower::OutputLayout { n, nc };
+    assert_eq!(out.len(), shape.len(), "output vector does not match the layout");
+    let mut at = 0;
+    let mut take = |len: usize| {
+        let s = &out[at..at + len];
+        at += len;
+        s
+    };
+    let mass = DMatrix::from_row_slice(n, n, take(n * n));
+    let damping = DMatrix::from_row_slice(n, n, take(n * n));
+    let stiffness = DMatrix::from_row_slice(n, n, take(n * n));
+    let kw = DMatrix::from_row_slice(n, nc, take(n * nc));
+    let _cw = DMatrix::from_row_slice(n, nc, take(n * nc));
+    let f0 = DVector::from_row_slice(take(n));
+    let x = take(nc).to_vec();
+    let kt = take(nc).to_vec();
+    let ct = take(nc).to_vec();
+    let given = take(nc).to_vec();
+    let g = take(1)[0];
+    let mut v = LinearVehicle {
+        name: layout.name.to_string(),
+        dofs: layout.dofs.iter().map(|s| s.to_string()).collect(),
+        mass,
+        damping,
+        stiffness,
+        contacts: Vec::new(),
+    };
+    let front = x.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let mut contacts: Vec<Contact> = (0..nc)
+        .map(|i| Contact {
+            axle: layout.axles[i].0.to_string(),
+            dof: layout.axles[i].1,
+            coupling: (0..n).map(|j| kw[(j, i)] / kt[i]).collect(),
+            offset_m: front - x[i],
+            tyre_stiffness: kt[i],
+            tyre_damping: ct[i],
+            static_load_n: 0.0,
+        })
+        .collect();
+    // Validate before solving for the static deflection (a mechanism has no equilibrium).
+    v.contacts = contacts.clone();
+    v.validate()?;
+    match loads {
+        crate::model::StaticLoads::Given => {
+            for (c, kg) in contacts.iter_mut().zip(&given) {
+                c.static_load_n = kg * g;
+            }
+        }
+        crate::model::StaticLoads::Equilibrium => {
+            let qs = v
+                .stiffness
+                .clone()
+                .lu()
+                .solve(&f0)
+                .ok_or(NumericError::Mechanism {
+                    dof: v.dofs[0].clone(),
+                })?;
+            for (i, c) in contacts.iter_mut().enumerate() {
+                // Tyre compression at w = 0 is -(g_i . q_s); the force is k_t times that.
+                c.static_load_n = -(kw.column(i).dot(&qs));
+            }
+        }
+    }
+    contacts.sort_by(|a, b| a.offset_m.total_cmp(&b.offset_m));
+    v.contacts = contacts;
+    Ok(v)
 }

@@ -1,0 +1,654 @@
+//! Kane's method: partial velocities, generalized active and inertia forces, dependent
+//! coordinates eliminated through configuration constraints, and linearization.
+//!
+//! Notation follows Kane & Levinson and the paper: coordinates `q`, speeds `u = q'`.
+//! Configuration constraints `f(q) = 0` make some coordinates dependent; their time derivative
+//! `B u = 0` gives `u_dep = A u_ind` with `A = -B_dep^{-1} B_ind`. With `T = [I; A]` (rows in
+//! the full coordinate order) the partial velocities with respect to the independent speeds are
+//! `v~_r = sum_s v_s T_sr`, and Kane's equations `F~_r + F~*_r = 0` become
+//!
+//! ```text
+//! (T^T M T) u_ind' = T^T (F + G - M_{:,dep} (A' u_ind))
+//! ```
+//!
+//! where `M_rs = sum m v_r . v_s + w_r . I . w_s` is the mass matrix over all speeds, `F` the
+//! generalized active forces and `G` the velocity-dependent part of the generalized inertia
+//! forces. Because the hitch constraints are holonomic, `dq_dep/dq_ind = A` as well, which the
+//! linearization uses for the total derivative.
+
+use rustc_hash::FxHashMap;
+
+use crate::mech::{System, cross3, dot3};
+use crate::sym::{Arena, Expr, SymbolId};
+
+/// A dense matrix of expressions, row-major.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SymMatrix {
+    /// Rows.
+    pub rows: usize,
+    /// Columns.
+    pub cols: usize,
+    /// Entries, row-major.
+    pub data: Vec<Expr>,
+}
+
+impl SymMatrix {
+    /// A zero matrix.
+    pub fn zeros(a: &Arena, rows: usize, cols: usize) -> SymMatrix {
+        SymMatrix {
+            rows,
+            cols,
+            data: vec![a.zero(); rows * cols],
+        }
+    }
+
+    /// Entry `(i, j)`.
+    pub fn get(&self, i: usize, j: usize) -> Expr {
+        self.data[i * self.cols + j]
+    }
+
+    /// Set entry `(i, j)`.
+    pub fn set(&mut self, i: usize, j: usize, e: Expr) {
+        self.data[i * self.cols + j] = e;
+    }
+
+    /// Apply a map to every entry.
+    pub fn map(&self, a: &mut Arena, mut f: impl FnMut(&mut Arena, Expr) -> Expr) -> SymMatrix {
+        SymMatrix {
+            rows: self.rows,
+            cols: self.cols,
+            data: self.data.iter().map(|&e| f(a, e)).collect(),
+        }
+    }
+}
+
+/// Why Kane's method could not proceed.
+#[derive(Debug, Clone, thiserror::Error, PartialEq)]
+pub enum KaneError {
+    /// The constraint Jacobian with respect to the dependent coordinates is singular.
+    #[error(
+        "the configuration constraints cannot be solved for the dependent coordinates (column `{coordinate}` has no pivot)"
+    )]
+    SingularConstraints {
+        /// The dependent coordinate without a pivot.
+        coordinate: String,
+    },
+    /// As many constraints as dependent coordinates are needed.
+    #[error("{constraints} configuration constraints but {dependent} dependent coordinates")]
+    ConstraintCount {
+        /// Number of constraints.
+        constraints: usize,
+        /// Number of dependent coordinates.
+        dependent: usize,
+    },
+    /// A symbol passed as a coordinate is not one.
+    #[error("`{0}` is not a generalized coordinate")]
+    NotACoordinate(String),
+}
+
+/// The setup of Kane's method: which coordinates are independent, which dependent, and the
+/// configuration constraints that tie them (SymPy's `KanesMethod(frame, q_ind, u_ind, kd_eqs,
+/// q_dependent, configuration_constraints, ...)`, with `u = q'` as the kinematic differential
+/// equations).
+#[derive(Clone, Debug)]
+pub struct KanesMethod {
+    /// Independent coordinates.
+    pub q_ind: Vec<SymbolId>,
+    /// Dependent coordinates (as many as constraints).
+    pub q_dep: Vec<SymbolId>,
+    /// Configuration constraints `f(q) = 0`.
+    pub constraints: Vec<Expr>,
+}
+
+/// Kane's equations in the independent speeds: `mass_matrix * u_ind' = forcing`.
+#[derive(Clone, Debug)]
+pub struct Equations {
+    /// Independent coordinates.
+    pub q_ind: Vec<SymbolId>,
+    /// Dependent coordinates.
+    pub q_dep: Vec<SymbolId>,
+    /// Independent speeds `u_ind = q_ind'`.
+    pub u_ind: Vec<SymbolId>,
+    /// Dependent speeds.
+    pub u_dep: Vec<SymbolId>,
+    /// Configuration constraints.
+    pub constraints: Vec<Expr>,
+    /// `A` in `u_dep = A u_ind` (dep x ind), in terms of `q`.
+    pub dependent_speeds: SymMatrix,
+    /// Mass matrix over the independent speeds (in terms of all `q`).
+    pub mass_matrix: SymMatrix,
+    /// Forcing: everything but the `u_ind'` terms, moved to the right (in terms of all `q`, the
+    /// independent `u`, inputs and parameters).
+    pub forcing: Vec<Expr>,
+}
+
+/// A linear model `M q'' + C q' + K q = K_w w + C_w w' + f0` about an operating point, in the
+/// independent coordinates; `w` are the prescribed inputs.
+#[derive(Clone, Debug)]
+pub struct Linearized {
+    /// Mass matrix.
+    pub mass: SymMatrix,
+    /// Damping matrix.
+    pub damping: SymMatrix,
+    /// Stiffness matrix.
+    pub stiffness: SymMatrix,
+    /// Input stiffness matrix (ind x inputs).
+    pub input_stiffness: SymMatrix,
+    /// Input damping matrix (ind x inputs).
+    pub input_damping: SymMatrix,
+    /// Constant generalized force at the operating point (gravity, preloads).
+    pub static_force: Vec<Expr>,
+    /// `A` at the operating point: `q_dep = A q_ind` to first order.
+    pub dependent_map: SymMatrix,
+}
+
+/// Accumulates symbolic sums without building intermediate nodes.
+struct Sums {
+    terms: Vec<Vec<Expr>>,
+}
+
+impl Sums {
+    fn new(n: usize) -> Sums {
+        Sums {
+            terms: vec![Vec::new(); n],
+        }
+    }
+    fn push(&mut self, i: usize, e: Expr, a: &Arena) {
+        if !a.is_zero(e) {
+            self.terms[i].push(e);
+        }
+    }
+    fn finish(self, a: &mut Arena) -> Vec<Expr> {
+        self.terms.into_iter().map(|t| a.sum(t)).collect()
+    }
+}
+
+fn speed_of(a: &Arena, q: SymbolId) -> Result<SymbolId, KaneError> {
+    let info = a.symbol_info(q);
+    if info.kind != crate::sym::SymbolKind::Coordinate {
+        return Err(KaneError::NotACoordinate(info.name.clone()));
+    }
+    Ok(info.derivative.expect("coordinates always have a speed"))
+}
+
+impl KanesMethod {
+    /// Kane's method with the named dependent coordinates.
+    pub fn new(q_ind: Vec<SymbolId>, q_dep: Vec<SymbolId>, constraints: Vec<Expr>) -> Self {
+        KanesMethod {
+            q_ind,
+            q_dep,
+            constraints,
+        }
+    }
+
+    /// Choose the dependent coordinates automatically: eliminate the constraint Jacobian at
+    /// the operating point `q = 0`, taking as pivot in each constraint the *last* coordinate
+    /// (in the given order) with a constant non-zero entry, else any non-zero entry. Listing
+    /// parents before children therefore makes the children's coordinates dependent, the
+    /// paper's choice.
+    pub fn with_automatic_dependents(
+        a: &mut Arena,
+        q: &[SymbolId],
+        constraints: Vec<Expr>,
+    ) -> Result<Self, KaneError> {
+        let zero_map: FxHashMap<SymbolId, Expr> = q.iter().map(|&s| (s, a.zero())).collect();
+        let mut rows: Vec<Vec<Expr>> = Vec::new();
+        for &f in &constraints {
+            let mut row = Vec::with_capacity(q.len());
+            for &s in q {
+                let d = a.diff(f, s);
+                row.push(a.subst(d, &zero_map));
+            }
+            rows.push(row);
+        }
+        let mut dep = Vec::new();
+        let mut used = vec![false; q.len()];
+        for i in 0..rows.len() {
+            let pick = (0..q.len())
+                .rev()
+                .filter(|&j| !used[j])
+                .find(|&j| a.as_num(rows[i][j]).is_some_and(|r| !r.is_zero()))
+                .or_else(|| (0..q.len()).rev().find(|&j| !used[j] && !a.is_zero(rows[i][j])));
+            let Some(j) = pick else {
+                return Err(KaneError::SingularConstraints {
+                    coordinate: format!("constraint {i}"),
+                });
+            };
+            used[j] = true;
+            dep.push(q[j]);
+            // Eliminate column j from the later rows.
+            let inv = a.powi(rows[i][j], -1);
+            for k in i + 1..rows.len() {
+                let factor = a.mul(rows[k][j], inv);
+                if a.is_zero(factor) {
+                    continue;
+                }
+                for c in 0..q.len() {
+                    let t = a.mul(factor, rows[i][c]);
+                    rows[k][c] = a.sub(rows[k][c], t);
+                }
+            }
+        }
+        let ind = q.iter().zip(&used).filter(|(_, u)| !**u).map(|(s, _)| *s).collect();
+        Ok(KanesMethod::new(ind, dep, constraints))
+    }
+
+    /// Form Kane's equations for `system`.
+    pub fn kanes_equations(&self, a: &mut Arena, system: &mut System) -> Result<Equations, KaneError> {
+        if self.constraints.len() != self.q_dep.len() {
+            return Err(KaneError::ConstraintCount {
+                constraints: self.constraints.len(),
+                dependent: self.q_dep.len(),
+            });
+        }
+        let q_all: Vec<SymbolId> = self.q_ind.iter().chain(&self.q_dep).copied().collect();
+        let u_all: Vec<SymbolId> = q_all
+            .iter()
+            .map(|&q| speed_of(a, q))
+            .collect::<Result<_, _>>()?;
+        let (n, ni) = (q_all.len(), self.q_ind.len());
+        let nd = n - ni;
+        let accel: Vec<SymbolId> = u_all
+            .iter()
+            .map(|&u| a.derivative_symbol(u).expect("speeds have accelerations"))
+            .collect();
+        let zero_accel: FxHashMap<SymbolId, Expr> = accel.iter().map(|&s| (s, a.zero())).collect();
+        let accel_mask = Arena::bloom_of(accel.iter().copied());
+
+        // --- Partial velocities over all speeds, in N measure numbers. ---
+        let partials = |a: &mut Arena, v: &[Expr; 3]| -> Vec<(usize, [Expr; 3])> {
+            let mut out = Vec::new();
+            for (r, &u) in u_all.iter().enumerate() {
+                let d = [a.diff(v[0], u), a.diff(v[1], u), a.diff(v[2], u)];
+                if d.iter().any(|&e| !a.is_zero(e)) {
+                    out.push((r, d));
+                }
+            }
+            out
+        };
+
+        let mut m_full: FxHashMap<(usize, usize), Vec<Expr>> = FxHashMap::default();
+        let mut f_full = Sums::new(n);
+        let mut subst_memo = FxHashMap::default();
+        let bodies = system.bodies.clone();
+        for body in &bodies {
+            let v = system.vel(a, body.point);
+            let v = system.in_n(a, &v);
+            let acc = system.acc(a, body.point);
+            let acc = system.in_n(a, &acc);
+            let acc_rest = acc.map(|e| a.subst_memo(e, &zero_accel, accel_mask, &mut subst_memo));
+            let vr = partials(a, &v);
+            for &(r, ref vr_r) in &vr {
+                for &(s, ref vr_s) in &vr {
+                    let d = dot3(a, vr_r, vr_s);
+                    let t = a.mul(body.mass, d);
+                    m_full.entry((r, s)).or_default().push(t);
+                }
+                let d = dot3(a, &acc_rest, vr_r);
+                let t = a.mul(body.mass, d);
+                let t = a.neg(t);
+                f_full.push(r, t, a);
+            }
+            if let Some((frame, inertia)) = &body.rigid {
+                let w = system.ang_vel(*frame).clone();
+                let w = system.in_n(a, &w);
+                let alpha = system.ang_acc(a, *frame);
+                let alpha = system.in_n(a, &alpha);
+                let alpha_rest =
+                    alpha.map(|e| a.subst_memo(e, &zero_accel, accel_mask, &mut subst_memo));
+                // Inertia dyadic in N: R I R^T.
+                let r = system.dcm(a, System::N, inertia.frame);
+                let mut i_n = [[a.zero(); 3]; 3];
+                for (i, row) in i_n.iter_mut().enumerate() {
+                    for (j, cell) in row.iter_mut().enumerate() {
+                        let mut terms = Vec::new();
+                        for k in 0..3 {
+                            for l in 0..3 {
+                                let p = a.product([r[i][k], inertia.m[k][l], r[j][l]]);
+                                terms.push(p);
+                            }
+                        }
+                        *cell = a.sum(terms);
+                    }
+                }
+                let i_dot = |a: &mut Arena, x: &[Expr; 3]| -> [Expr; 3] {
+                    let mut out = [a.zero(); 3];
+                    for (i, o) in out.iter_mut().enumerate() {
+                        *o = dot3(a, &i_n[i], x);
+                    }
+                    out
+                };
+                let wr = partials(a, &w);
+                let iw = i_dot(a, &w);
+                let gyro = cross3(a, &w, &iw);
+                let ia = i_dot(a, &alpha_rest);
+                let rest = [a.add(ia[0], gyro[0]), a.add(ia[1], gyro[1]), a.add(ia[2], gyro[2])];
+                for &(r, ref wr_r) in &wr {
+                    let iwr = i_dot(a, wr_r);
+                    for &(s, ref wr_s) in &wr {
+                        let t = dot3(a, wr_s, &iwr);
+                        m_full.entry((r, s)).or_default().push(t);
+                    }
+                    let t = dot3(a, &rest, wr_r);
+                    let t = a.neg(t);
+                    f_full.push(r, t, a);
+                }
+            }
+        }
+        let loads = system.loads.clone();
+        for load in &loads {
+            let (v, f) = match load {
+                crate::mech::Load::Force(p, f) => (system.vel(a, *p), f),
+                crate::mech::Load::Torque(fr, t) => (system.ang_vel(*fr).clone(), t),
+            };
+            let v = system.in_n(a, &v);
+            let f = system.in_n(a, f);
+            for (r, vr) in partials(a, &v) {
+                let t = dot3(a, &f, &vr);
+                f_full.push(r, t, a);
+            }
+        }
+        let mut m_full: FxHashMap<(usize, usize), Expr> =
+            m_full.into_iter().map(|(k, v)| (k, a.sum(v))).collect();
+        m_full.retain(|_, e| !a.is_zero(*e));
+        let f_full = f_full.finish(a);
+
+        // --- Dependent speeds: B u = 0 -> u_dep = A u_ind. ---
+        let b: Vec<Vec<Expr>> = self
+            .constraints
+            .iter()
+            .map(|&f| q_all.iter().map(|&q| a.diff(f, q)).collect())
+            .collect();
+        let amat = solve_dependent(a, &b, ni, &q_all)?;
+
+        // T (n x ni): identity over independent rows, A over dependent rows.
+        // Stored sparsely by row.
+        let mut t_rows: Vec<Vec<(usize, Expr)>> = Vec::with_capacity(n);
+        for i in 0..ni {
+            t_rows.push(vec![(i, a.one())]);
+        }
+        for d in 0..nd {
+            t_rows.push(
+                (0..ni)
+                    .map(|j| (j, amat.get(d, j)))
+                    .filter(|(_, e)| !a.is_zero(*e))
+                    .collect(),
+            );
+        }
+
+        // u_dep in terms of u_ind, and the velocity part of u_dep': A' u_ind.
+        let u_ind_e: Vec<Expr> = u_all[..ni].iter().map(|&u| a.sym(u)).collect();
+        let mut u_dep_map: FxHashMap<SymbolId, Expr> = FxHashMap::default();
+        let mut adot_u = Vec::with_capacity(nd);
+        for d in 0..nd {
+            let terms: Vec<Expr> = t_rows[ni + d]
+                .iter()
+                .map(|&(j, e)| a.mul(e, u_ind_e[j]))
+                .collect();
+            let ud = a.sum(terms);
+            u_dep_map.insert(u_all[ni + d], ud);
+            let dud = a.dt(ud);
+            adot_u.push(a.subst(dud, &zero_accel));
+        }
+
+        // --- Project: M~ = T^T M T, f~ = T^T (F + G - M_{:,dep} A' u). ---
+        let mut mt: Vec<FxHashMap<usize, Vec<Expr>>> = vec![FxHashMap::default(); n];
+        let mut corr = Sums::new(n);
+        let mut keys: Vec<(usize, usize)> = m_full.keys().copied().collect();
+        keys.sort_unstable();
+        for &(r, s) in &keys {
+            let m = m_full[&(r, s)];
+            for &(j, t) in &t_rows[s] {
+                let p = a.mul(m, t);
+                mt[r].entry(j).or_default().push(p);
+            }
+            if s >= ni {
+                let p = a.mul(m, adot_u[s - ni]);
+                corr.push(r, p, a);
+            }
+        }
+        let corr = corr.finish(a);
+        let mt: Vec<Vec<(usize, Expr)>> = mt
+            .into_iter()
+            .map(|row| {
+                let mut v: Vec<(usize, Expr)> =
+                    row.into_iter().map(|(j, ts)| (j, a.sum(ts))).collect();
+                v.sort_unstable_by_key(|x| x.0);
+                v
+            })
+            .collect();
+        let mut mass = Sums::new(ni * ni);
+        let mut forcing = Sums::new(ni);
+        for r in 0..n {
+            let fr = a.sub(f_full[r], corr[r]);
+            for &(i, t) in &t_rows[r] {
+                for &(j, m) in &mt[r] {
+                    let p = a.mul(t, m);
+                    mass.push(i * ni + j, p, a);
+                }
+                let p = a.mul(t, fr);
+                forcing.push(i, p, a);
+            }
+        }
+        let mass = SymMatrix {
+            rows: ni,
+            cols: ni,
+            data: mass.finish(a),
+        };
+        let forcing = forcing.finish(a);
+        let dep_mask = Arena::bloom_of(u_dep_map.keys().copied());
+        let mut memo = FxHashMap::default();
+        let forcing = forcing
+            .into_iter()
+            .map(|f| a.subst_memo(f, &u_dep_map, dep_mask, &mut memo))
+            .collect();
+        Ok(Equations {
+            q_ind: self.q_ind.clone(),
+            q_dep: self.q_dep.clone(),
+            u_ind: u_all[..ni].to_vec(),
+            u_dep: u_all[ni..].to_vec(),
+            constraints: self.constraints.clone(),
+            dependent_speeds: amat,
+            mass_matrix: mass,
+            forcing,
+        })
+    }
+}
+
+/// Solve `B_dep A = -B_ind` by Gauss-Jordan elimination on expressions, preferring constant
+/// pivots (the hitch constraints have unit pivots, so no quotients appear for vehicles).
+fn solve_dependent(
+    a: &mut Arena,
+    b: &[Vec<Expr>],
+    ni: usize,
+    q_all: &[SymbolId],
+) -> Result<SymMatrix, KaneError> {
+    let m = b.len();
+    let n = q_all.len();
+    // Augmented [B_dep | -B_ind].
+    let mut rows: Vec<Vec<Expr>> = b
+        .iter()
+        .map(|row| {
+            let mut r: Vec<Expr> = row[ni..].to_vec();
+            r.extend(row[..ni].iter().map(|&e| a.neg(e)));
+            r
+        })
+        .collect();
+    let width = m + ni;
+    let mut pivot_row_of = vec![0usize; m];
+    let mut used = vec![false; m];
+    for col in 0..m {
+        let candidates: Vec<usize> = (0..m)
+            .filter(|&r| !used[r] && !a.is_zero(rows[r][col]))
+            .collect();
+        let Some(&pr) = candidates
+            .iter()
+            .find(|&&r| a.as_num(rows[r][col]).is_some())
+            .or(candidates.first())
+        else {
+            return Err(KaneError::SingularConstraints {
+                coordinate: a.symbol_info(q_all[ni + col]).name.clone(),
+            });
+        };
+        used[pr] = true;
+        pivot_row_of[col] = pr;
+        let inv = a.powi(rows[pr][col], -1);
+        for c in 0..width {
+            rows[pr][c] = a.mul(rows[pr][c], inv);
+        }
+        for r in 0..m {
+            if r == pr || a.is_zero(rows[r][col]) {
+                continue;
+            }
+            let factor = rows[r][col];
+            for c in 0..width {
+                if a.is_zero(rows[pr][c]) {
+                    continue;
+                }
+                let t = a.mul(factor, rows[pr][c]);
+                rows[r][c] = a.sub(rows[r][c], t);
+            }
+        }
+    }
+    let mut out = SymMatrix::zeros(a, m, ni);
+    for col in 0..m {
+        let r = pivot_row_of[col];
+        for j in 0..ni {
+            out.set(col, j, rows[r][m + j]);
+        }
+    }
+    let _ = n;
+    Ok(out)
+}
+
+/// The point about which to linearize: values of the coordinates (default zero); speeds and
+/// inputs are zero.
+#[derive(Clone, Debug, Default)]
+pub struct OperatingPoint {
+    /// Coordinate values; coordinates not listed are zero.
+    pub q: FxHashMap<SymbolId, Expr>,
+}
+
+impl Equations {
+    /// Linearize about `op` with respect to the independent coordinates and speeds, and the
+    /// given inputs `w` (their rates are their registered derivatives).
+    ///
+    /// `K = -(df/dq_ind + df/dq_dep A)`, `C = -df/du_ind`, `K_w = df/dw`, `C_w = df/dw'`, all
+    /// at `op`; `f0` is the forcing there. The mass matrix's own slope times the
+    /// operating-point acceleration is left out: it vanishes for level-reference vehicles,
+    /// whose mass matrix depends on the pitch angles only through `cos`.
+    pub fn linearize(&self, a: &mut Arena, op: &OperatingPoint, inputs: &[SymbolId]) -> Linearized {
+        let ni = self.q_ind.len();
+        let mut at_q0: FxHashMap<SymbolId, Expr> = FxHashMap::default();
+        for &q in self.q_ind.iter().chain(&self.q_dep) {
+            at_q0.insert(q, op.q.get(&q).copied().unwrap_or(a.zero()));
+        }
+        let rates: Vec<SymbolId> = inputs
+            .iter()
+            .map(|&w| a.derivative_symbol(w).expect("inputs have rates"))
+            .collect();
+        let mut rest_zero: FxHashMap<SymbolId, Expr> = FxHashMap::default();
+        for &s in self.u_ind.iter().chain(inputs).chain(&rates) {
+            rest_zero.insert(s, a.zero());
+        }
+        let q0_mask = Arena::bloom_of(at_q0.keys().copied());
+        let mut q0_memo = FxHashMap::default();
+        let mut at = |a: &mut Arena, e: Expr| a.subst_memo(e, &at_q0, q0_mask, &mut q0_memo);
+
+        let mass = self.mass_matrix.map(a, &mut at);
+        let amap = self.dependent_speeds.map(a, &mut at);
+
+        // Damping and input damping: differentiate the forcing at q0 in u and w'.
+        let f_q0: Vec<Expr> = self.forcing.iter().map(|&f| at(a, f)).collect();
+        let mut damping = SymMatrix::zeros(a, ni, ni);
+        let mut input_damping = SymMatrix::zeros(a, ni, inputs.len());
+        for (j, &u) in self.u_ind.iter().enumerate() {
+            let mut memo = FxHashMap::default();
+            for (i, &f) in f_q0.iter().enumerate() {
+                let d = a.diff_memo(f, u, &mut memo);
+                let d = a.subst(d, &rest_zero);
+                let d = a.neg(d);
+                damping.set(i, j, d);
+            }
+        }
+        for (j, &wd) in rates.iter().enumerate() {
+            let mut memo = FxHashMap::default();
+            for (i, &f) in f_q0.iter().enumerate() {
+                let d = a.diff_memo(f, wd, &mut memo);
+                let d = a.subst(d, &rest_zero);
+                input_damping.set(i, j, d);
+            }
+        }
+
+        // Stiffness and input stiffness: set speeds and rates to zero, differentiate in q, w.
+        let speeds_zero: FxHashMap<SymbolId, Expr> = self
+            .u_ind
+            .iter()
+            .chain(&rates)
+            .map(|&s| (s, a.zero()))
+            .collect();
+        let speeds_mask = Arena::bloom_of(speeds_zero.keys().copied());
+        let mut speeds_memo = FxHashMap::default();
+        let f_u0: Vec<Expr> = self
+            .forcing
+            .iter()
+            .map(|&f| a.subst_memo(f, &speeds_zero, speeds_mask, &mut speeds_memo))
+            .collect();
+        let mut w_zero: FxHashMap<SymbolId, Expr> = FxHashMap::default();
+        for &w in inputs {
+            w_zero.insert(w, a.zero());
+        }
+        let mut dq: Vec<Vec<Expr>> = Vec::new(); // dq[k][i] = d f_i / d q_k at op
+        for &q in self.q_ind.iter().chain(&self.q_dep) {
+            let mut memo = FxHashMap::default();
+            let col: Vec<Expr> = f_u0
+                .iter()
+                .map(|&f| {
+                    let d = a.diff_memo(f, q, &mut memo);
+                    let d = at(a, d);
+                    a.subst(d, &w_zero)
+                })
+                .collect();
+            dq.push(col);
+        }
+        let mut stiffness = SymMatrix::zeros(a, ni, ni);
+        for i in 0..ni {
+            for j in 0..ni {
+                let mut terms = vec![dq[j][i]];
+                for d in 0..self.q_dep.len() {
+                    let t = a.mul(dq[ni + d][i], amap.get(d, j));
+                    terms.push(t);
+                }
+                let s = a.sum(terms);
+                let s = a.neg(s);
+                stiffness.set(i, j, s);
+            }
+        }
+        let mut input_stiffness = SymMatrix::zeros(a, ni, inputs.len());
+        for (j, &w) in inputs.iter().enumerate() {
+            let mut memo = FxHashMap::default();
+            for (i, &f) in f_u0.iter().enumerate() {
+                let d = a.diff_memo(f, w, &mut memo);
+                let d = at(a, d);
+                let d = a.subst(d, &w_zero);
+                input_stiffness.set(i, j, d);
+            }
+        }
+        let static_force = f_u0
+            .iter()
+            .map(|&f| {
+                let f = at(a, f);
+                a.subst(f, &w_zero)
+            })
+            .collect();
+        Linearized {
+            mass,
+            damping,
+            stiffness,
+            input_stiffness,
+            input_damping,
+            static_force,
+            dependent_map: amap,
+        }
+    }
+}
