@@ -45,11 +45,7 @@ impl Damping {
     pub fn ratio(&self, j: usize, omega: f64) -> f64 {
         match self {
             Damping::Ratio(z) => *z,
-            Damping::PerMode(v) => v
-                .get(j - 1)
-                .or(v.last())
-                .copied()
-                .unwrap_or(0.0),
+            Damping::PerMode(v) => v.get(j - 1).or(v.last()).copied().unwrap_or(0.0),
             Damping::Rayleigh {
                 mass_coeff,
                 stiffness_coeff,
@@ -306,7 +302,11 @@ pub fn moment_influence(l: f64, x: f64, a: f64) -> f64 {
     if !(0.0..=l).contains(&a) {
         return 0.0;
     }
-    if a <= x { a * (l - x) / l } else { x * (l - a) / l }
+    if a <= x {
+        a * (l - x) / l
+    } else {
+        x * (l - a) / l
+    }
 }
 
 /// Exact influence line of the downward deflection at section `x` for a unit downward load at
@@ -363,14 +363,15 @@ mod tests {
     #[test]
     fn modal_series_converge_to_the_influence_lines() {
         // The deflection series converges like 1/j^4 (200 modes: ~1e-7 relative), the moment
-        // series like 1/j^2 (200 modes: ~1e-3 relative at the load point).
+        // series like 1/j^2: at the load point (a = x = L/2) the tail over odd j > n is
+        // (2L/pi^2) sum 1/j^2 ~ (2L/pi^2)/(2n), i.e. 4/(pi^2 n) = 2.0e-3 of PL/4 at n = 200.
         let s = paper_span(200);
         let (l, ei) = (28.0, 6.6e10);
         for a in [5.0, 14.0, 21.0] {
             let w = deflection_influence(l, ei, 14.0, a);
             assert!((s.deflection_influence_modal(14.0, a) - w).abs() < 1e-6 * w);
             let m = moment_influence(l, 14.0, a);
-            assert!((s.moment_influence_modal(14.0, a) - m).abs() < 2e-3 * m);
+            assert!((s.moment_influence_modal(14.0, a) - m).abs() < 2.5e-3 * m);
         }
     }
 

@@ -59,13 +59,10 @@ impl Viaduct {
         let mut starts = Vec::with_capacity(spans.len());
         let mut x = 0.0;
         for (i, s) in spans.iter().enumerate() {
-            models.push(
-                s.model()
-                    .map_err(|source| ViaductError::Span {
-                        index: i + 1,
-                        source,
-                    })?,
-            );
+            models.push(s.model().map_err(|source| ViaductError::Span {
+                index: i + 1,
+                source,
+            })?);
             starts.push(x);
             x += s.length_m;
         }
@@ -78,7 +75,12 @@ impl Viaduct {
     }
 
     /// `n` equal spans.
-    pub fn uniform(span: &Span, n: usize, approach_m: f64, departure_m: f64) -> Result<Viaduct, ViaductError> {
+    pub fn uniform(
+        span: &Span,
+        n: usize,
+        approach_m: f64,
+        departure_m: f64,
+    ) -> Result<Viaduct, ViaductError> {
         Viaduct::new(&vec![span.clone(); n], approach_m, departure_m)
     }
 
@@ -141,6 +143,9 @@ mod tests {
         assert_eq!(v.locate(10.5), Some((1, 0.5)));
         assert_eq!(v.locate(30.0), Some((1, 20.0)));
         assert_eq!(v.locate(30.1), None);
-        assert!(matches!(Viaduct::new(&[], 0.0, 0.0), Err(ViaductError::NoSpans)));
+        assert!(matches!(
+            Viaduct::new(&[], 0.0, 0.0),
+            Err(ViaductError::NoSpans)
+        ));
     }
 }
