@@ -1,6 +1,7 @@
 //! kane-core: Kane's method for multibody vehicle models, symbolically.
 #![warn(missing_docs)]
 
+pub mod codegen;
 pub mod kane;
 pub mod lower;
 pub mod mech;

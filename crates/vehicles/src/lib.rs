@@ -6,6 +6,10 @@
 
 use kane_core::model::{ModelError, Vehicle};
 
+pub mod paper;
+
+pub use paper::{BDouble, BDoubleParams, Sa5, Sa5Params, Sa6, Sa6Params};
+
 /// Built-in models: (name, RON source).
 const BUILTIN: &[(&str, &str)] = &[
     ("b-double", include_str!("../ron/b-double.ron")),

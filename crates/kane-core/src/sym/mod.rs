@@ -22,7 +22,7 @@ mod tape;
 
 pub use display::{LatexNames, Printer};
 pub use rational::Rational;
-pub use tape::Tape;
+pub use tape::{Tape, TapeOp};
 
 use rustc_hash::FxHashMap;
 

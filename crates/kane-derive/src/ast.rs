@@ -1,0 +1,357 @@
+//! The parsed declaration: a syntax tree that keeps every token's span for error messages.
+//!
+//! Parsing is lenient about *which* fields appear (any `name: value` is accepted), so that
+//! unknown, missing and duplicate fields are reported together by [`crate::check`] instead
+//! of one at a time by the parser.
+
+use proc_macro2::Span;
+use syn::parse::{Parse, ParseStream};
+use syn::{Attribute, Ident, LitStr, Token, Visibility, braced, parenthesized};
+
+/// Keywords of the DSL.
+pub mod kw {
+    syn::custom_keyword!(unit);
+    syn::custom_keyword!(axle);
+    syn::custom_keyword!(hitch);
+    syn::custom_keyword!(params);
+    syn::custom_keyword!(on);
+    syn::custom_keyword!(at);
+}
+
+/// `vehicle! { #[attrs] /// docs  pub Name { items } }`
+pub struct Input {
+    /// Outer attributes other than doc comments, passed through to the generated type.
+    pub attrs: Vec<Attribute>,
+    /// Doc comment lines.
+    pub docs: Vec<String>,
+    pub vis: Visibility,
+    pub ident: Ident,
+    pub items: Vec<Item>,
+}
+
+/// A top-level item.
+pub enum Item {
+    /// `key: value` (name, source, gravity, static_loads).
+    Field(Field),
+    /// `params { /// doc  name: value, ... }`
+    Params(Vec<ParamDecl>),
+    /// `unit name (on front.hitch at x)? { ... }`
+    Unit(UnitDecl),
+}
+
+/// `key: value`
+pub struct Field {
+    pub key: Ident,
+    pub value: FieldValue,
+}
+
+/// The right-hand side of a field.
+pub enum FieldValue {
+    Str(LitStr),
+    Value(Value),
+}
+
+impl FieldValue {
+    pub fn span(&self) -> Span {
+        match self {
+            FieldValue::Str(s) => s.span(),
+            FieldValue::Value(v) => v.span(),
+        }
+    }
+}
+
+/// A numeric value: a literal or the name of a parameter.
+#[derive(Clone)]
+pub enum Value {
+    Num { value: f64, span: Span },
+    Param(Ident),
+}
+
+impl Value {
+    pub fn span(&self) -> Span {
+        match self {
+            Value::Num { span, .. } => *span,
+            Value::Param(i) => i.span(),
+        }
+    }
+}
+
+/// One declared parameter.
+pub struct ParamDecl {
+    pub docs: Vec<String>,
+    pub ident: Ident,
+    pub value: Value,
+}
+
+/// `unit name on front.hitch at x { fields, hitches, axles }`
+///
+/// Doc comments on units, hitches and axles document the declaration and are not stored.
+pub struct UnitDecl {
+    pub ident: Ident,
+    pub on: Option<OnClause>,
+    pub fields: Vec<Field>,
+    pub hitches: Vec<HitchDecl>,
+    pub axles: Vec<AxleDecl>,
+    /// The braces, for "missing field" errors.
+    pub brace_span: Span,
+}
+
+/// `on front.hitch at x`
+pub struct OnClause {
+    pub front: Ident,
+    pub hitch: Ident,
+    pub at: Value,
+}
+
+/// `hitch name at x`
+pub struct HitchDecl {
+    pub ident: Ident,
+    pub at: Value,
+}
+
+/// `axle name at x (role) { fields }`
+pub struct AxleDecl {
+    pub ident: Ident,
+    pub at: Value,
+    pub role: Option<Ident>,
+    pub fields: Vec<Field>,
+    pub span: Span,
+}
+
+/// Doc comments of a list of attributes, one string per line, leading space removed.
+fn docs_of(attrs: &[Attribute]) -> syn::Result<Vec<String>> {
+    let mut docs = Vec::new();
+    for a in attrs {
+        if a.path().is_ident("doc") {
+            let nv = a.meta.require_name_value()?;
+            if let syn::Expr::Lit(syn::ExprLit {
+                lit: syn::Lit::Str(s),
+                ..
+            }) = &nv.value
+            {
+                let line = s.value();
+                docs.push(line.strip_prefix(' ').unwrap_or(&line).to_string());
+            }
+        } else {
+            return Err(syn::Error::new_spanned(
+                a,
+                "only doc comments are allowed here",
+            ));
+        }
+    }
+    Ok(docs)
+}
+
+fn inner_docs(input: ParseStream) -> syn::Result<Vec<String>> {
+    docs_of(&input.call(Attribute::parse_outer)?)
+}
+
+impl Parse for Value {
+    fn parse(input: ParseStream) -> syn::Result<Value> {
+        let neg = input.peek(Token![-]);
+        let start = input.span();
+        if neg {
+            input.parse::<Token![-]>()?;
+        }
+        let la = input.lookahead1();
+        if la.peek(syn::LitFloat) {
+            let l: syn::LitFloat = input.parse()?;
+            if !matches!(l.suffix(), "" | "f64") {
+                return Err(syn::Error::new(
+                    l.span(),
+                    "expected a plain number (SI units)",
+                ));
+            }
+            let v: f64 = l.base10_parse()?;
+            let span = if neg {
+                start.join(l.span()).unwrap_or(l.span())
+            } else {
+                l.span()
+            };
+            Ok(Value::Num {
+                value: if neg { -v } else { v },
+                span,
+            })
+        } else if la.peek(syn::LitInt) {
+            let l: syn::LitInt = input.parse()?;
+            if !l.suffix().is_empty() {
+                return Err(syn::Error::new(
+                    l.span(),
+                    "expected a plain number (SI units)",
+                ));
+            }
+            let v: f64 = l.base10_parse()?;
+            let span = if neg {
+                start.join(l.span()).unwrap_or(l.span())
+            } else {
+                l.span()
+            };
+            Ok(Value::Num {
+                value: if neg { -v } else { v },
+                span,
+            })
+        } else if !neg && la.peek(Ident) {
+            Ok(Value::Param(input.parse()?))
+        } else {
+            Err(la.error())
+        }
+    }
+}
+
+impl Parse for Field {
+    fn parse(input: ParseStream) -> syn::Result<Field> {
+        let key: Ident = input.parse()?;
+        input.parse::<Token![:]>()?;
+        let value = if input.peek(LitStr) {
+            FieldValue::Str(input.parse()?)
+        } else {
+            FieldValue::Value(input.parse()?)
+        };
+        Ok(Field { key, value })
+    }
+}
+
+/// Eat an optional comma; require one unless the stream ends or a block just closed.
+fn separator(input: ParseStream, after_block: bool) -> syn::Result<()> {
+    if input.is_empty() {
+        return Ok(());
+    }
+    if input.peek(Token![,]) {
+        input.parse::<Token![,]>()?;
+        return Ok(());
+    }
+    if after_block {
+        return Ok(());
+    }
+    Err(input.error("expected `,`"))
+}
+
+impl Parse for Input {
+    fn parse(input: ParseStream) -> syn::Result<Input> {
+        let all = input.call(Attribute::parse_outer)?;
+        let (doc_attrs, attrs): (Vec<Attribute>, Vec<Attribute>) =
+            all.into_iter().partition(|a| a.path().is_ident("doc"));
+        let docs = docs_of(&doc_attrs)?;
+        let vis: Visibility = input.parse()?;
+        if input.peek(Token![struct]) {
+            input.parse::<Token![struct]>()?;
+        }
+        let ident: Ident = input.parse()?;
+        let body;
+        braced!(body in input);
+        let mut items = Vec::new();
+        while !body.is_empty() {
+            let docs = inner_docs(&body)?;
+            if body.peek(kw::params) && body.peek2(syn::token::Brace) {
+                body.parse::<kw::params>()?;
+                let inner;
+                braced!(inner in body);
+                let mut list = Vec::new();
+                while !inner.is_empty() {
+                    let docs = inner_docs(&inner)?;
+                    let ident: Ident = inner.parse()?;
+                    inner.parse::<Token![:]>()?;
+                    let value: Value = inner.parse()?;
+                    list.push(ParamDecl { docs, ident, value });
+                    separator(&inner, false)?;
+                }
+                items.push(Item::Params(list));
+                separator(&body, true)?;
+            } else if body.peek(kw::unit) && body.peek2(Ident) {
+                body.parse::<kw::unit>()?;
+                items.push(Item::Unit(parse_unit(&body, docs)?));
+                separator(&body, true)?;
+            } else {
+                if !docs.is_empty() {
+                    return Err(body.error("doc comments go on `params`, units, hitches and axles"));
+                }
+                items.push(Item::Field(body.parse()?));
+                separator(&body, false)?;
+            }
+        }
+        Ok(Input {
+            attrs,
+            docs,
+            vis,
+            ident,
+            items,
+        })
+    }
+}
+
+fn parse_unit(input: ParseStream, docs: Vec<String>) -> syn::Result<UnitDecl> {
+    let ident: Ident = input.parse()?;
+    let on = if input.peek(kw::on) {
+        input.parse::<kw::on>()?;
+        let front: Ident = input.parse()?;
+        input.parse::<Token![.]>()?;
+        let hitch: Ident = input.parse()?;
+        input.parse::<kw::at>()?;
+        let at: Value = input.parse()?;
+        Some(OnClause { front, hitch, at })
+    } else {
+        None
+    };
+    let body;
+    let brace = braced!(body in input);
+    let _ = docs;
+    let mut unit = UnitDecl {
+        ident,
+        on,
+        fields: Vec::new(),
+        hitches: Vec::new(),
+        axles: Vec::new(),
+        brace_span: brace.span.join(),
+    };
+    while !body.is_empty() {
+        let docs = inner_docs(&body)?;
+        if body.peek(kw::hitch) && body.peek2(Ident) {
+            body.parse::<kw::hitch>()?;
+            let ident: Ident = body.parse()?;
+            body.parse::<kw::at>()?;
+            let at: Value = body.parse()?;
+            let _ = docs;
+            unit.hitches.push(HitchDecl { ident, at });
+            separator(&body, false)?;
+        } else if body.peek(kw::axle) && body.peek2(Ident) {
+            let start = body.parse::<kw::axle>()?.span;
+            let ident: Ident = body.parse()?;
+            body.parse::<kw::at>()?;
+            let at: Value = body.parse()?;
+            let role = if body.peek(syn::token::Paren) {
+                let r;
+                parenthesized!(r in body);
+                Some(r.parse::<Ident>()?)
+            } else {
+                None
+            };
+            let mut fields = Vec::new();
+            let mut block = false;
+            if body.peek(syn::token::Brace) {
+                let f;
+                braced!(f in body);
+                while !f.is_empty() {
+                    fields.push(f.parse()?);
+                    separator(&f, false)?;
+                }
+                block = true;
+            }
+            let _ = docs;
+            unit.axles.push(AxleDecl {
+                span: start.join(ident.span()).unwrap_or(start),
+                ident,
+                at,
+                role,
+                fields,
+            });
+            separator(&body, block)?;
+        } else {
+            if !docs.is_empty() {
+                return Err(body.error("doc comments go on hitches and axles, not on fields"));
+            }
+            unit.fields.push(body.parse()?);
+            separator(&body, false)?;
+        }
+    }
+    Ok(unit)
+}

@@ -1,0 +1,82 @@
+//! `vehicle!`: truck–trailer models declared in a small language, derived by Kane's method at
+//! compile time.
+//!
+//! The macro parses the declaration (keeping every token's span), checks it (every mistake
+//! reported in one compile, each on its token), lowers it to a [`kane_core::model::Vehicle`],
+//! runs the same symbolic engine as the run-time path ([`kane_core::derive`]) and emits a type
+//! whose mass, damping, stiffness and tyre-input matrices are fixed-size nalgebra matrices
+//! computed by straight-line code from a parameter struct.
+//!
+//! # Grammar
+//!
+//! ```text
+//! vehicle! {
+//!     /// Doc comment (its first paragraph becomes the model's description).
+//!     #[other attributes are passed to the type]
+//!     pub Name {
+//!         name: "kebab-name",             // optional; default: Name in kebab-case
+//!         source: "citation",             // required: where the numbers come from, or "illustrative"
+//!         gravity: 9.81,                  // optional, m/s^2
+//!         static_loads: given,            // optional: `given` (axles' load_kg) or `equilibrium` (default)
+//!         params {
+//!             /// Doc comment with the unit, e.g. "Suspension stiffness, N/m (Table 2)."
+//!             k_s: 400000.0,
+//!             ...
+//!         }
+//!         unit tractor {                  // the lead unit: the one no hitch tows
+//!             mass: 6550.0,               // kg, required
+//!             pitch_inertia: 6604.0,      // kg m^2; omit to lock the pitch (bounce only)
+//!             hitch fifth_wheel at -2.427,            // m from the CG, forward positive
+//!             axle steer at 1.523 (steer) {           // role: steer | drive | trailer
+//!                 mass: 700.0, k_s: k_s, c_s: 10e3,   // optional axle mass and suspension
+//!                 k_t: 1.75e6, c_t: 0.0,              // tyre (k_t required)
+//!                 load_kg: 5664.0,                    // given static load
+//!             },
+//!         }
+//!         unit trailer on tractor.fifth_wheel at 5.369 { ... }   // kingpin position on the trailer
+//!     }
+//! }
+//! ```
+//!
+//! Every number may be a literal or the name of a declared parameter.
+//!
+//! # Generated items
+//!
+//! For `pub Name`: `pub struct Name;` and `pub struct NameParams` (one `f64` field per
+//! parameter; serde; `Default` = the declared values), and on `Name`: `NAME`, `DOF`,
+//! `CONTACTS`, `DOF_NAMES`, `AXLES`, `STATIC_LOADS`, `HAS_GIVEN_LOADS`, `RON`, and
+//! `mass`, `damping`, `stiffness` (`SMatrix<f64, DOF, DOF>`), `input_stiffness`,
+//! `input_damping` (`SMatrix<f64, DOF, CONTACTS>`), `static_force`, `outputs`, `linear`,
+//! `linear_with`, `default_linear`, `static_loads_n`, `model`; and an impl of
+//! `kane_core::numeric::VehicleModel`.
+//!
+//! The user crate depends on `kane-core` (default features: the generated code uses its
+//! `numeric` module and its re-exports of nalgebra and serde) and on `kane-derive`.
+#![warn(missing_docs)]
+
+mod ast;
+mod check;
+mod ctxt;
+mod expand;
+mod fallback;
+mod tape;
+
+use proc_macro::TokenStream;
+
+/// Declare a vehicle; see the [crate documentation](crate) for the grammar and what is
+/// generated.
+#[proc_macro]
+pub fn vehicle(input: TokenStream) -> TokenStream {
+    let input = match syn::parse::<ast::Input>(input) {
+        Ok(i) => i,
+        Err(e) => return fallback::expand(None, e).into(),
+    };
+    let result = check::check(&input).and_then(|c| expand::expand(&input, c));
+    match result {
+        Ok(tokens) => tokens.into(),
+        Err(cx) => {
+            let e = cx.check().expect_err("a failed check has errors");
+            fallback::expand(Some(&input), e).into()
+        }
+    }
+}

@@ -1,0 +1,180 @@
+//! The paper's three vehicles (Tables 1-2 of `shared/seed/000_dfce601d32c7af44.txt`), declared
+//! with [`kane_derive::vehicle!`].
+//!
+//! The RON files `ron/b-double.ron`, `ron/sa6.ron` and `ron/sa5.ron` are the authoritative
+//! record of these numbers (with their citations); the test `macro_matches_ron` proves that
+//! these declarations give the same description and the same matrices. Errata applied (see
+//! `docs/errata.md`): Table 1's steer/drive axle-load labels are swapped back, and its
+//! `L_A^A`, `L_B^B`, `L_C^C` rows are `L_A^3`, `L_B^1..3`, `L_C^3`. Table 2 gives no tyre
+//! damping; the paper's results correspond to `c_t = 0`.
+//!
+//! All three declare `static_loads: given` (the paper's static wheel forces are the Table 1
+//! loads); `linear_with(&p, StaticLoads::Equilibrium)` gives the model's own equilibrium loads.
+
+use kane_derive::vehicle;
+
+vehicle! {
+    /// 9-axle B-double: 3-axle tractor, lead and rear tri-axle semi-trailers
+    ///
+    /// The paper's main vehicle (Table 1, B-double column; Table 2 axles). 13 DOFs:
+    /// tractor bounce and pitch, two trailer pitches, nine axle bounces.
+    pub BDouble {
+        name: "b-double",
+        source: "Paper Tables 1-2 (shared/seed/000_dfce601d32c7af44.txt), errata applied",
+        static_loads: given,
+        params {
+            /// Steer-axle suspension stiffness, N/m (Table 2: 400 kN/m).
+            k_s_steer: 400000.0,
+            /// Drive-axle suspension stiffness, N/m (Table 2: 1000 kN/m).
+            k_s_drive: 1000000.0,
+            /// Trailer-axle suspension stiffness, N/m (Table 2: 1000 kN/m).
+            k_s_trailer: 1000000.0,
+            /// Steer-axle suspension damping, N s/m (Table 2: 10 kN s/m).
+            c_s_steer: 10000.0,
+            /// Drive-axle suspension damping, N s/m (Table 2: 20 kN s/m).
+            c_s_drive: 20000.0,
+            /// Trailer-axle suspension damping, N s/m (Table 2: 20 kN s/m).
+            c_s_trailer: 20000.0,
+            /// Steer tyre stiffness, N/m (Table 2: 1750 kN/m).
+            k_t_steer: 1750000.0,
+            /// Drive tyre stiffness, N/m (Table 2: 3500 kN/m).
+            k_t_drive: 3500000.0,
+            /// Trailer tyre stiffness, N/m (Table 2: 3500 kN/m).
+            k_t_trailer: 3500000.0,
+            /// Tyre damping, N s/m (not in Table 2; the paper's results correspond to 0).
+            c_t: 0.0,
+            /// Steer axle mass, kg (Table 2).
+            m_steer: 700.0,
+            /// Drive axle mass, kg (Table 2).
+            m_drive: 1100.0,
+            /// Trailer axle mass, kg (Table 2).
+            m_trailer: 750.0,
+        }
+        /// Tractor A: M_A, I_A, r_1, L_A^1..3.
+        unit tractor {
+            mass: 6550.0, pitch_inertia: 6604.0,
+            hitch fifth_wheel_1 at -2.427,
+            axle steer at 1.523 (steer) { mass: m_steer, k_s: k_s_steer, c_s: c_s_steer, k_t: k_t_steer, c_t: c_t, load_kg: 5664.0 },
+            axle drive_1 at -1.727 (drive) { mass: m_drive, k_s: k_s_drive, c_s: c_s_drive, k_t: k_t_drive, c_t: c_t, load_kg: 7714.0 },
+            axle drive_2 at -3.127 (drive) { mass: m_drive, k_s: k_s_drive, c_s: c_s_drive, k_t: k_t_drive, c_t: c_t, load_kg: 7714.0 },
+        }
+        /// Lead trailer B: s_2, M_B, I_B, r_2, L_B^1..3.
+        unit lead_trailer on tractor.fifth_wheel_1 at 5.369 {
+            mass: 18397.0, pitch_inertia: 10488.0,
+            hitch fifth_wheel_2 at -2.931,
+            axle lead_1 at -1.531 (trailer) { mass: m_trailer, k_s: k_s_trailer, c_s: c_s_trailer, k_t: k_t_trailer, c_t: c_t, load_kg: 6479.0 },
+            axle lead_2 at -2.931 (trailer) { mass: m_trailer, k_s: k_s_trailer, c_s: c_s_trailer, k_t: k_t_trailer, c_t: c_t, load_kg: 6479.0 },
+            axle lead_3 at -4.331 (trailer) { mass: m_trailer, k_s: k_s_trailer, c_s: c_s_trailer, k_t: k_t_trailer, c_t: c_t, load_kg: 6479.0 },
+        }
+        /// Rear trailer C: s_3, M_C, I_C, L_C^1..3.
+        unit rear_trailer on lead_trailer.fifth_wheel_2 at 5.895 {
+            mass: 27375.0, pitch_inertia: 15488.0,
+            axle rear_1 at -1.705 (trailer) { mass: m_trailer, k_s: k_s_trailer, c_s: c_s_trailer, k_t: k_t_trailer, c_t: c_t, load_kg: 6397.0 },
+            axle rear_2 at -3.105 (trailer) { mass: m_trailer, k_s: k_s_trailer, c_s: c_s_trailer, k_t: k_t_trailer, c_t: c_t, load_kg: 6397.0 },
+            axle rear_3 at -4.505 (trailer) { mass: m_trailer, k_s: k_s_trailer, c_s: c_s_trailer, k_t: k_t_trailer, c_t: c_t, load_kg: 6397.0 },
+        }
+    }
+}
+
+vehicle! {
+    /// 6-axle single articulated truck: 3-axle tractor, tri-axle semi-trailer
+    ///
+    /// Table 1, SA6 column; Table 2 axles. 10 DOFs.
+    pub Sa6 {
+        name: "sa6",
+        source: "Paper Tables 1-2 (shared/seed/000_dfce601d32c7af44.txt), errata applied",
+        static_loads: given,
+        params {
+            /// Steer-axle suspension stiffness, N/m (Table 2).
+            k_s_steer: 400000.0,
+            /// Drive-axle suspension stiffness, N/m (Table 2).
+            k_s_drive: 1000000.0,
+            /// Trailer-axle suspension stiffness, N/m (Table 2).
+            k_s_trailer: 1000000.0,
+            /// Steer-axle suspension damping, N s/m (Table 2).
+            c_s_steer: 10000.0,
+            /// Drive-axle suspension damping, N s/m (Table 2).
+            c_s_drive: 20000.0,
+            /// Trailer-axle suspension damping, N s/m (Table 2).
+            c_s_trailer: 20000.0,
+            /// Steer tyre stiffness, N/m (Table 2).
+            k_t_steer: 1750000.0,
+            /// Drive tyre stiffness, N/m (Table 2).
+            k_t_drive: 3500000.0,
+            /// Trailer tyre stiffness, N/m (Table 2).
+            k_t_trailer: 3500000.0,
+            /// Tyre damping, N s/m (not in Table 2; the paper's results correspond to 0).
+            c_t: 0.0,
+            /// Steer axle mass, kg (Table 2).
+            m_steer: 700.0,
+            /// Drive axle mass, kg (Table 2).
+            m_drive: 1100.0,
+            /// Trailer axle mass, kg (Table 2).
+            m_trailer: 750.0,
+        }
+        unit tractor {
+            mass: 6420.0, pitch_inertia: 6955.0,
+            hitch fifth_wheel at -3.0,
+            axle steer at 1.0 (steer) { mass: m_steer, k_s: k_s_steer, c_s: c_s_steer, k_t: k_t_steer, c_t: c_t, load_kg: 6130.0 },
+            axle drive_1 at -2.3 (drive) { mass: m_drive, k_s: k_s_drive, c_s: c_s_drive, k_t: k_t_drive, c_t: c_t, load_kg: 6715.0 },
+            axle drive_2 at -3.7 (drive) { mass: m_drive, k_s: k_s_drive, c_s: c_s_drive, k_t: k_t_drive, c_t: c_t, load_kg: 6715.0 },
+        }
+        unit trailer on tractor.fifth_wheel at 5.0 {
+            mass: 25374.0, pitch_inertia: 44933.0,
+            axle trailer_1 at -2.7 (trailer) { mass: m_trailer, k_s: k_s_trailer, c_s: c_s_trailer, k_t: k_t_trailer, c_t: c_t, load_kg: 5580.0 },
+            axle trailer_2 at -4.1 (trailer) { mass: m_trailer, k_s: k_s_trailer, c_s: c_s_trailer, k_t: k_t_trailer, c_t: c_t, load_kg: 5580.0 },
+            axle trailer_3 at -5.5 (trailer) { mass: m_trailer, k_s: k_s_trailer, c_s: c_s_trailer, k_t: k_t_trailer, c_t: c_t, load_kg: 5580.0 },
+        }
+    }
+}
+
+vehicle! {
+    /// 5-axle single articulated truck: 2-axle tractor, tri-axle semi-trailer
+    ///
+    /// Table 1, SA5 column; Table 2 axles. 8 DOFs.
+    pub Sa5 {
+        name: "sa5",
+        source: "Paper Tables 1-2 (shared/seed/000_dfce601d32c7af44.txt), errata applied",
+        static_loads: given,
+        params {
+            /// Steer-axle suspension stiffness, N/m (Table 2).
+            k_s_steer: 400000.0,
+            /// Drive-axle suspension stiffness, N/m (Table 2).
+            k_s_drive: 1000000.0,
+            /// Trailer-axle suspension stiffness, N/m (Table 2).
+            k_s_trailer: 1000000.0,
+            /// Steer-axle suspension damping, N s/m (Table 2).
+            c_s_steer: 10000.0,
+            /// Drive-axle suspension damping, N s/m (Table 2).
+            c_s_drive: 20000.0,
+            /// Trailer-axle suspension damping, N s/m (Table 2).
+            c_s_trailer: 20000.0,
+            /// Steer tyre stiffness, N/m (Table 2).
+            k_t_steer: 1750000.0,
+            /// Drive tyre stiffness, N/m (Table 2).
+            k_t_drive: 3500000.0,
+            /// Trailer tyre stiffness, N/m (Table 2).
+            k_t_trailer: 3500000.0,
+            /// Tyre damping, N s/m (not in Table 2; the paper's results correspond to 0).
+            c_t: 0.0,
+            /// Steer axle mass, kg (Table 2).
+            m_steer: 700.0,
+            /// Drive axle mass, kg (Table 2).
+            m_drive: 1100.0,
+            /// Trailer axle mass, kg (Table 2).
+            m_trailer: 750.0,
+        }
+        unit tractor {
+            mass: 4891.0, pitch_inertia: 5955.0,
+            hitch fifth_wheel at -2.6,
+            axle steer at 1.0 (steer) { mass: m_steer, k_s: k_s_steer, c_s: c_s_steer, k_t: k_t_steer, c_t: c_t, load_kg: 3846.0 },
+            axle drive at -2.6 (drive) { mass: m_drive, k_s: k_s_drive, c_s: c_s_drive, k_t: k_t_drive, c_t: c_t, load_kg: 8266.0 },
+        }
+        unit trailer on tractor.fifth_wheel at 5.0 {
+            mass: 19759.0, pitch_inertia: 34990.0,
+            axle trailer_1 at -2.0 (trailer) { mass: m_trailer, k_s: k_s_trailer, c_s: c_s_trailer, k_t: k_t_trailer, c_t: c_t, load_kg: 5511.0 },
+            axle trailer_2 at -3.4 (trailer) { mass: m_trailer, k_s: k_s_trailer, c_s: c_s_trailer, k_t: k_t_trailer, c_t: c_t, load_kg: 5511.0 },
+            axle trailer_3 at -4.8 (trailer) { mass: m_trailer, k_s: k_s_trailer, c_s: c_s_trailer, k_t: k_t_trailer, c_t: c_t, load_kg: 5511.0 },
+        }
+    }
+}

@@ -1,0 +1,134 @@
+//! Every macro-declared vehicle against the run-time derivation of its RON file.
+//!
+//! The independent source is the RON file read at run time and derived by
+//! `kane_core::derive` (no macro involved). Both paths run the same engine, and the generated
+//! straight-line code performs the tape's operations in the tape's order, so the results agree
+//! to rounding; 1e-12 relative to the largest entry of each matrix leaves room only for the
+//! compiler's constant folding, never for a wrong entry.
+
+use kane_core::StaticLoads;
+use kane_core::numeric::{LinearVehicle, VehicleModel};
+use nalgebra::DMatrix;
+
+const TOL: f64 = 1e-12;
+
+fn close(a: &DMatrix<f64>, b: &DMatrix<f64>, what: &str) {
+    assert_eq!(a.shape(), b.shape(), "{what}: shape");
+    let scale = b.amax().max(1.0);
+    let err = (a - b).amax();
+    assert!(
+        err <= TOL * scale,
+        "{what}: max |diff| {err:e} vs scale {scale:e}"
+    );
+}
+
+fn same_vehicle(a: &LinearVehicle, b: &LinearVehicle, what: &str) {
+    assert_eq!(a.dofs, b.dofs, "{what}: DOF names");
+    close(&a.mass, &b.mass, &format!("{what}: M"));
+    close(&a.damping, &b.damping, &format!("{what}: C"));
+    close(&a.stiffness, &b.stiffness, &format!("{what}: K"));
+    assert_eq!(a.contacts.len(), b.contacts.len(), "{what}: contacts");
+    let load = b.total_static_load().abs().max(1.0);
+    for (x, y) in a.contacts.iter().zip(&b.contacts) {
+        assert_eq!(x.axle, y.axle, "{what}: contact order");
+        assert_eq!(x.dof, y.dof, "{what}: contact DOF");
+        assert!(
+            (x.offset_m - y.offset_m).abs() <= TOL * 100.0,
+            "{what}: offset"
+        );
+        assert!((x.tyre_stiffness - y.tyre_stiffness).abs() <= TOL * y.tyre_stiffness);
+        assert!((x.tyre_damping - y.tyre_damping).abs() <= TOL * y.tyre_damping.max(1.0));
+        assert!(
+            (x.static_load_n - y.static_load_n).abs() <= TOL * load,
+            "{what}: static load on {}: {} vs {}",
+            x.axle,
+            x.static_load_n,
+            y.static_load_n
+        );
+        for (p, q) in x.coupling.iter().zip(&y.coupling) {
+            assert!((p - q).abs() <= TOL * 10.0, "{what}: coupling");
+        }
+    }
+}
+
+fn check<V: VehicleModel>(registry_name: &str)
+where
+    V::Params: Default,
+{
+    let ron = vehicles::by_name(registry_name).expect("registered");
+    let d = kane_core::derive(&ron).expect("RON derives");
+    // Same description (the macro's `model()` is what the RON file says).
+    assert_eq!(V::model(), ron, "{registry_name}: description");
+    assert_eq!(V::DOF, d.dofs.len());
+    assert_eq!(
+        V::dof_names(),
+        d.dofs.iter().map(String::as_str).collect::<Vec<_>>()
+    );
+    let p = V::Params::default();
+    assert_eq!(
+        V::parameter_values(&p),
+        d.defaults(),
+        "{registry_name}: parameter order"
+    );
+    let mut choices = vec![StaticLoads::Equilibrium];
+    if d.has_given_loads() {
+        choices.push(StaticLoads::Given);
+    }
+    for loads in choices {
+        let a = V::linear_with(&p, loads).expect("macro vehicle");
+        let b = d
+            .linear_vehicle_with(&d.defaults(), loads)
+            .expect("RON vehicle");
+        same_vehicle(&a, &b, &format!("{registry_name} ({loads:?})"));
+    }
+}
+
+#[test]
+fn b_double() {
+    check::<vehicles::BDouble>("b-double");
+    // The fixed-size matrices are the same numbers as the LinearVehicle's.
+    let p = vehicles::BDoubleParams::default();
+    let v = vehicles::BDouble::default_linear();
+    let m = vehicles::BDouble::mass(&p);
+    assert_eq!(DMatrix::from_iterator(13, 13, m.iter().copied()), v.mass);
+    let (kw, _) = v.input_matrices();
+    let kw_fixed = vehicles::BDouble::input_stiffness(&p);
+    // v's columns are sorted front to rear; the B-double's axles are declared front to rear.
+    close(
+        &DMatrix::from_iterator(13, 9, kw_fixed.iter().copied()),
+        &kw,
+        "K_w",
+    );
+}
+
+#[test]
+fn sa6() {
+    check::<vehicles::Sa6>("sa6");
+}
+
+#[test]
+fn sa5() {
+    check::<vehicles::Sa5>("sa5");
+}
+
+#[test]
+fn changed_parameters_follow_without_recompiling() {
+    // Doubling a parameter in the struct must match the RON path with the same change.
+    let ron = vehicles::by_name("b-double").unwrap();
+    let d = kane_core::derive(&ron).unwrap();
+    let mut p = vehicles::BDoubleParams::default();
+    p.k_s_trailer *= 2.0;
+    p.tractor_mass += 100.0;
+    let mut values = d.defaults();
+    for (v, par) in values.iter_mut().zip(&d.parameters) {
+        if par.name == "k_s_trailer" {
+            *v *= 2.0;
+        }
+        if par.name == "tractor.mass" {
+            *v += 100.0;
+        }
+    }
+    let a = vehicles::BDouble::linear(&p).unwrap();
+    let b = d.linear_vehicle_with(&values, StaticLoads::Given).unwrap();
+    same_vehicle(&a, &b, "b-double with changed parameters");
+}
