@@ -1,20 +1,58 @@
 //! Ready vehicle models for kane-vbi, by name.
 //!
 //! Every model is a RON description under `ron/` (embedded at compile time), with the source
-//! of its parameters cited in the file.
+//! of its parameters cited in the file, and a type declared with [`kane_derive::vehicle!`]
+//! whose matrices are computed by code generated at compile time (a test proves both give the
+//! same matrices):
+//!
+//! | name | type | DOFs | parameters from |
+//! |:---|:---|---:|:---|
+//! | `b-double` | [`BDouble`] | 13 | paper Tables 1-2 |
+//! | `sa6` | [`Sa6`] | 10 | paper Tables 1-2 |
+//! | `sa5` | [`Sa5`] | 8 | paper Tables 1-2 |
+//! | `sprung-mass` | [`SprungMass`] | 1 | illustrative |
+//! | `quarter-car` | [`QuarterCar`] | 2 | Golden Car (Sayers 1995), scale illustrative |
+//! | `rigid-2` | [`Rigid2`] | 4 | axles Table 2, body illustrative |
+//! | `rigid-3` | [`Rigid3`] | 5 | axles Table 2, body illustrative |
+//! | `a-double` | [`ADouble`] | 16 | SA6 units (Table 1), dolly illustrative |
+//! | `b-triple` | [`BTriple`] | 17 | B-double units (Table 1), combination illustrative |
+//! | `b-train-<n>` | [`btrain`]`(n)` (run time) | 5 + 4n | as `b-triple` |
+//!
+//! ```
+//! use vehicles::{BDouble, BDoubleParams};
+//! let p = BDoubleParams::default();
+//! let m = BDouble::mass(&p); // nalgebra::SMatrix<f64, 13, 13>
+//! assert_eq!(m[(0, 0)], 6550.0 + 18397.0 + 27375.0);
+//! let v = BDouble::linear(&p).unwrap(); // kane_core::numeric::LinearVehicle
+//! assert_eq!(v.dofs.len(), BDouble::DOF);
+//! ```
 #![warn(missing_docs)]
 
 use kane_core::model::{ModelError, Vehicle};
 
+mod btrain;
 pub mod paper;
+pub mod trucks;
+pub mod verification;
 
+pub use btrain::btrain;
 pub use paper::{BDouble, BDoubleParams, Sa5, Sa5Params, Sa6, Sa6Params};
+pub use trucks::{
+    ADouble, ADoubleParams, BTriple, BTripleParams, Rigid2, Rigid2Params, Rigid3, Rigid3Params,
+};
+pub use verification::{QuarterCar, QuarterCarParams, SprungMass, SprungMassParams};
 
 /// Built-in models: (name, RON source).
 const BUILTIN: &[(&str, &str)] = &[
     ("b-double", include_str!("../ron/b-double.ron")),
     ("sa6", include_str!("../ron/sa6.ron")),
     ("sa5", include_str!("../ron/sa5.ron")),
+    ("sprung-mass", include_str!("../ron/sprung-mass.ron")),
+    ("quarter-car", include_str!("../ron/quarter-car.ron")),
+    ("rigid-2", include_str!("../ron/rigid-2.ron")),
+    ("rigid-3", include_str!("../ron/rigid-3.ron")),
+    ("a-double", include_str!("../ron/a-double.ron")),
+    ("b-triple", include_str!("../ron/b-triple.ron")),
 ];
 
 /// Names of the built-in vehicles.
@@ -27,8 +65,11 @@ pub fn ron_source(name: &str) -> Option<&'static str> {
     BUILTIN.iter().find(|b| b.0 == name).map(|b| b.1)
 }
 
-/// A built-in vehicle by name.
+/// A built-in vehicle by name; also `b-train-<n>` for [`btrain`]`(n)` (n up to 64).
 pub fn by_name(name: &str) -> Option<Vehicle> {
+    if let Some(n) = name.strip_prefix("b-train-") {
+        return n.parse::<usize>().ok().filter(|&n| n <= 64).map(btrain);
+    }
     ron_source(name).map(|src| Vehicle::from_ron(src).expect("built-in vehicles parse"))
 }
 
@@ -41,7 +82,7 @@ pub fn lookup(name: &str) -> Result<Vehicle, ModelError> {
         hint: {
             let hint = kane_core::model::did_you_mean(name, names());
             if hint.is_empty() {
-                format!(" (built-in: {})", names().join(", "))
+                format!(" (built-in: {}, b-train-<n>)", names().join(", "))
             } else {
                 hint
             }

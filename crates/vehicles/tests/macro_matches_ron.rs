@@ -132,3 +132,66 @@ fn changed_parameters_follow_without_recompiling() {
     let b = d.linear_vehicle_with(&values, StaticLoads::Given).unwrap();
     same_vehicle(&a, &b, "b-double with changed parameters");
 }
+
+#[test]
+fn verification_vehicles() {
+    check::<vehicles::SprungMass>("sprung-mass");
+    check::<vehicles::QuarterCar>("quarter-car");
+}
+
+#[test]
+fn trucks() {
+    check::<vehicles::Rigid2>("rigid-2");
+    check::<vehicles::Rigid3>("rigid-3");
+    check::<vehicles::ADouble>("a-double");
+    check::<vehicles::BTriple>("b-triple");
+}
+
+#[test]
+fn every_registered_vehicle_has_a_macro_twin() {
+    // Keeps the list above complete when a vehicle is registered.
+    let covered = [
+        "b-double",
+        "sa6",
+        "sa5",
+        "sprung-mass",
+        "quarter-car",
+        "rigid-2",
+        "rigid-3",
+        "a-double",
+        "b-triple",
+    ];
+    assert_eq!(vehicles::names(), covered);
+}
+
+#[test]
+fn btrain_3_is_the_b_triple() {
+    let mut b = vehicles::btrain(3);
+    let t = vehicles::BTriple::model();
+    assert_eq!(b.units, t.units);
+    assert_eq!(b.hitches, t.hitches);
+    assert_eq!(b.axles, t.axles);
+    assert_eq!(b.parameters, t.parameters);
+    b.name = t.name.clone();
+    b.description = t.description.clone();
+    assert_eq!(b, t);
+}
+
+#[test]
+fn btrain_2_has_the_b_double_matrices() {
+    // The same numbers under other axle names: the RON B-double is the independent source.
+    let a = vehicles::btrain(2).linear().unwrap();
+    let ron = vehicles::by_name("b-double").unwrap();
+    let b = kane_core::derive(&ron)
+        .unwrap()
+        .linear_vehicle_with(
+            &kane_core::derive(&ron).unwrap().defaults(),
+            StaticLoads::Equilibrium,
+        )
+        .unwrap();
+    close(&a.mass, &b.mass, "M");
+    close(&a.damping, &b.damping, "C");
+    close(&a.stiffness, &b.stiffness, "K");
+    assert_eq!(vehicles::by_name("b-train-5").unwrap().axles.len(), 3 + 15);
+    assert_eq!(vehicles::btrain(5).linear().unwrap().dofs.len(), 5 + 4 * 5);
+}

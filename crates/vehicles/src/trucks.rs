@@ -1,0 +1,207 @@
+//! Further truck combinations: rigid trucks, an A-double with a converter dolly, a B-triple.
+//!
+//! Axle properties are the paper's Table 2 throughout. Units reuse the paper's Table 1 where a
+//! unit of the same kind exists; everything else is marked illustrative in the declaration's
+//! `source`.
+
+use kane_derive::vehicle;
+
+vehicle! {
+    /// 2-axle rigid truck: one body on a steer and a drive axle (4 DOFs)
+    pub Rigid2 {
+        name: "rigid-2",
+        source: "axles: paper Table 2 (shared/seed/000_dfce601d32c7af44.txt); body mass, inertia and wheelbase illustrative",
+        params {
+            /// Steer-axle suspension stiffness, N/m (Table 2).
+            k_s_steer: 400000.0,
+            /// Drive-axle suspension stiffness, N/m (Table 2).
+            k_s_drive: 1000000.0,
+            /// Steer-axle suspension damping, N s/m (Table 2).
+            c_s_steer: 10000.0,
+            /// Drive-axle suspension damping, N s/m (Table 2).
+            c_s_drive: 20000.0,
+            /// Steer tyre stiffness, N/m (Table 2).
+            k_t_steer: 1750000.0,
+            /// Drive tyre stiffness, N/m (Table 2).
+            k_t_drive: 3500000.0,
+            /// Steer axle mass, kg (Table 2).
+            m_steer: 700.0,
+            /// Drive axle mass, kg (Table 2).
+            m_drive: 1100.0,
+        }
+        /// Body: 12 t, 5.0 m wheelbase, CG 3.0 m behind the steer axle (illustrative).
+        unit body {
+            mass: 12000.0, pitch_inertia: 30000.0,
+            axle steer at 3.0 (steer) { mass: m_steer, k_s: k_s_steer, c_s: c_s_steer, k_t: k_t_steer },
+            axle drive at -2.0 (drive) { mass: m_drive, k_s: k_s_drive, c_s: c_s_drive, k_t: k_t_drive },
+        }
+    }
+}
+
+vehicle! {
+    /// 3-axle rigid truck: one body on a steer axle and a tandem drive group (5 DOFs)
+    pub Rigid3 {
+        name: "rigid-3",
+        source: "axles: paper Table 2 (shared/seed/000_dfce601d32c7af44.txt); body mass, inertia and axle positions illustrative",
+        params {
+            /// Steer-axle suspension stiffness, N/m (Table 2).
+            k_s_steer: 400000.0,
+            /// Drive-axle suspension stiffness, N/m (Table 2).
+            k_s_drive: 1000000.0,
+            /// Steer-axle suspension damping, N s/m (Table 2).
+            c_s_steer: 10000.0,
+            /// Drive-axle suspension damping, N s/m (Table 2).
+            c_s_drive: 20000.0,
+            /// Steer tyre stiffness, N/m (Table 2).
+            k_t_steer: 1750000.0,
+            /// Drive tyre stiffness, N/m (Table 2).
+            k_t_drive: 3500000.0,
+            /// Steer axle mass, kg (Table 2).
+            m_steer: 700.0,
+            /// Drive axle mass, kg (Table 2).
+            m_drive: 1100.0,
+        }
+        /// Body: 18 t; steer axle 3.5 m ahead of the CG, drive tandem at 1.8 m and 3.2 m behind
+        /// (1.4 m spread, as the paper's tractors) (illustrative).
+        unit body {
+            mass: 18000.0, pitch_inertia: 60000.0,
+            axle steer at 3.5 (steer) { mass: m_steer, k_s: k_s_steer, c_s: c_s_steer, k_t: k_t_steer },
+            axle drive_1 at -1.8 (drive) { mass: m_drive, k_s: k_s_drive, c_s: c_s_drive, k_t: k_t_drive },
+            axle drive_2 at -3.2 (drive) { mass: m_drive, k_s: k_s_drive, c_s: c_s_drive, k_t: k_t_drive },
+        }
+    }
+}
+
+vehicle! {
+    /// A-double: tractor, semi-trailer, converter dolly, semi-trailer (11 axles, 16 DOFs)
+    ///
+    /// Tractor and both semi-trailers are the paper's SA6 units (Table 1); the dolly (a rigid
+    /// drawbar pinned at the lead trailer's rear coupling, two axles, a fifth wheel over its
+    /// centre of gravity) and the coupling's position are illustrative.
+    pub ADouble {
+        name: "a-double",
+        source: "tractor and trailers: paper Table 1 (SA6); axles: Table 2; converter dolly and rear coupling illustrative",
+        params {
+            /// Steer-axle suspension stiffness, N/m (Table 2).
+            k_s_steer: 400000.0,
+            /// Drive-axle suspension stiffness, N/m (Table 2).
+            k_s_drive: 1000000.0,
+            /// Trailer-axle suspension stiffness, N/m (Table 2).
+            k_s_trailer: 1000000.0,
+            /// Steer-axle suspension damping, N s/m (Table 2).
+            c_s_steer: 10000.0,
+            /// Drive-axle suspension damping, N s/m (Table 2).
+            c_s_drive: 20000.0,
+            /// Trailer-axle suspension damping, N s/m (Table 2).
+            c_s_trailer: 20000.0,
+            /// Steer tyre stiffness, N/m (Table 2).
+            k_t_steer: 1750000.0,
+            /// Drive tyre stiffness, N/m (Table 2).
+            k_t_drive: 3500000.0,
+            /// Trailer tyre stiffness, N/m (Table 2).
+            k_t_trailer: 3500000.0,
+            /// Steer axle mass, kg (Table 2).
+            m_steer: 700.0,
+            /// Drive axle mass, kg (Table 2).
+            m_drive: 1100.0,
+            /// Trailer axle mass, kg (Table 2).
+            m_trailer: 750.0,
+        }
+        unit tractor {
+            mass: 6420.0, pitch_inertia: 6955.0,
+            hitch fifth_wheel at -3.0,
+            axle steer at 1.0 (steer) { mass: m_steer, k_s: k_s_steer, c_s: c_s_steer, k_t: k_t_steer },
+            axle drive_1 at -2.3 (drive) { mass: m_drive, k_s: k_s_drive, c_s: c_s_drive, k_t: k_t_drive },
+            axle drive_2 at -3.7 (drive) { mass: m_drive, k_s: k_s_drive, c_s: c_s_drive, k_t: k_t_drive },
+        }
+        /// Lead semi-trailer (SA6 trailer) with a drawbar coupling 6.5 m behind its CG (illustrative).
+        unit trailer_1 on tractor.fifth_wheel at 5.0 {
+            mass: 25374.0, pitch_inertia: 44933.0,
+            hitch coupling at -6.5,
+            axle a1 at -2.7 (trailer) { mass: m_trailer, k_s: k_s_trailer, c_s: c_s_trailer, k_t: k_t_trailer },
+            axle a2 at -4.1 (trailer) { mass: m_trailer, k_s: k_s_trailer, c_s: c_s_trailer, k_t: k_t_trailer },
+            axle a3 at -5.5 (trailer) { mass: m_trailer, k_s: k_s_trailer, c_s: c_s_trailer, k_t: k_t_trailer },
+        }
+        /// Converter dolly: 1.5 t, drawbar eye 3.0 m ahead of its CG, tandem at +-0.65 m (illustrative).
+        unit dolly on trailer_1.coupling at 3.0 {
+            mass: 1500.0, pitch_inertia: 1200.0,
+            hitch dolly_fifth_wheel at 0.0,
+            axle d1 at 0.65 (trailer) { mass: m_trailer, k_s: k_s_trailer, c_s: c_s_trailer, k_t: k_t_trailer },
+            axle d2 at -0.65 (trailer) { mass: m_trailer, k_s: k_s_trailer, c_s: c_s_trailer, k_t: k_t_trailer },
+        }
+        /// Rear semi-trailer (SA6 trailer).
+        unit trailer_2 on dolly.dolly_fifth_wheel at 5.0 {
+            mass: 25374.0, pitch_inertia: 44933.0,
+            axle b1 at -2.7 (trailer) { mass: m_trailer, k_s: k_s_trailer, c_s: c_s_trailer, k_t: k_t_trailer },
+            axle b2 at -4.1 (trailer) { mass: m_trailer, k_s: k_s_trailer, c_s: c_s_trailer, k_t: k_t_trailer },
+            axle b3 at -5.5 (trailer) { mass: m_trailer, k_s: k_s_trailer, c_s: c_s_trailer, k_t: k_t_trailer },
+        }
+    }
+}
+
+vehicle! {
+    /// B-triple: tractor and three tri-axle B-train trailers (12 axles, 17 DOFs)
+    ///
+    /// The B-double's units (Table 1): its tractor, its lead trailer twice (the first two
+    /// trailers, each carrying the next on a fifth wheel 2.931 m behind its CG) and its rear
+    /// trailer last. The same vehicle as `vehicles::btrain(3)`.
+    pub BTriple {
+        name: "b-triple",
+        source: "B-double units of paper Table 1 (lead trailer repeated), axles Table 2; the combination is illustrative",
+        params {
+            /// Steer-axle suspension stiffness, N/m (Table 2).
+            k_s_steer: 400000.0,
+            /// Drive-axle suspension stiffness, N/m (Table 2).
+            k_s_drive: 1000000.0,
+            /// Trailer-axle suspension stiffness, N/m (Table 2).
+            k_s_trailer: 1000000.0,
+            /// Steer-axle suspension damping, N s/m (Table 2).
+            c_s_steer: 10000.0,
+            /// Drive-axle suspension damping, N s/m (Table 2).
+            c_s_drive: 20000.0,
+            /// Trailer-axle suspension damping, N s/m (Table 2).
+            c_s_trailer: 20000.0,
+            /// Steer tyre stiffness, N/m (Table 2).
+            k_t_steer: 1750000.0,
+            /// Drive tyre stiffness, N/m (Table 2).
+            k_t_drive: 3500000.0,
+            /// Trailer tyre stiffness, N/m (Table 2).
+            k_t_trailer: 3500000.0,
+            /// Tyre damping, N s/m (not in Table 2; the paper's results correspond to 0).
+            c_t: 0.0,
+            /// Steer axle mass, kg (Table 2).
+            m_steer: 700.0,
+            /// Drive axle mass, kg (Table 2).
+            m_drive: 1100.0,
+            /// Trailer axle mass, kg (Table 2).
+            m_trailer: 750.0,
+        }
+        unit tractor {
+            mass: 6550.0, pitch_inertia: 6604.0,
+            hitch fifth_wheel_1 at -2.427,
+            axle steer at 1.523 (steer) { mass: m_steer, k_s: k_s_steer, c_s: c_s_steer, k_t: k_t_steer, c_t: c_t },
+            axle drive_1 at -1.727 (drive) { mass: m_drive, k_s: k_s_drive, c_s: c_s_drive, k_t: k_t_drive, c_t: c_t },
+            axle drive_2 at -3.127 (drive) { mass: m_drive, k_s: k_s_drive, c_s: c_s_drive, k_t: k_t_drive, c_t: c_t },
+        }
+        unit trailer_1 on tractor.fifth_wheel_1 at 5.369 {
+            mass: 18397.0, pitch_inertia: 10488.0,
+            hitch fifth_wheel_2 at -2.931,
+            axle trailer_1_1 at -1.531 (trailer) { mass: m_trailer, k_s: k_s_trailer, c_s: c_s_trailer, k_t: k_t_trailer, c_t: c_t },
+            axle trailer_1_2 at -2.931 (trailer) { mass: m_trailer, k_s: k_s_trailer, c_s: c_s_trailer, k_t: k_t_trailer, c_t: c_t },
+            axle trailer_1_3 at -4.331 (trailer) { mass: m_trailer, k_s: k_s_trailer, c_s: c_s_trailer, k_t: k_t_trailer, c_t: c_t },
+        }
+        unit trailer_2 on trailer_1.fifth_wheel_2 at 5.369 {
+            mass: 18397.0, pitch_inertia: 10488.0,
+            hitch fifth_wheel_3 at -2.931,
+            axle trailer_2_1 at -1.531 (trailer) { mass: m_trailer, k_s: k_s_trailer, c_s: c_s_trailer, k_t: k_t_trailer, c_t: c_t },
+            axle trailer_2_2 at -2.931 (trailer) { mass: m_trailer, k_s: k_s_trailer, c_s: c_s_trailer, k_t: k_t_trailer, c_t: c_t },
+            axle trailer_2_3 at -4.331 (trailer) { mass: m_trailer, k_s: k_s_trailer, c_s: c_s_trailer, k_t: k_t_trailer, c_t: c_t },
+        }
+        unit trailer_3 on trailer_2.fifth_wheel_3 at 5.895 {
+            mass: 27375.0, pitch_inertia: 15488.0,
+            axle trailer_3_1 at -1.705 (trailer) { mass: m_trailer, k_s: k_s_trailer, c_s: c_s_trailer, k_t: k_t_trailer, c_t: c_t },
+            axle trailer_3_2 at -3.105 (trailer) { mass: m_trailer, k_s: k_s_trailer, c_s: c_s_trailer, k_t: k_t_trailer, c_t: c_t },
+            axle trailer_3_3 at -4.505 (trailer) { mass: m_trailer, k_s: k_s_trailer, c_s: c_s_trailer, k_t: k_t_trailer, c_t: c_t },
+        }
+    }
+}
