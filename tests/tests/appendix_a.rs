@@ -3,6 +3,8 @@
 //! K_Gv and C_Gv). Agreement to 1e-12 relative means the engine reproduces the hand derivation
 //! up to float rounding of sums of a few terms.
 
+#![allow(clippy::needless_range_loop)]
+
 use nalgebra::DMatrix;
 
 /// Parameters of an articulated vehicle in the paper's notation (Tables 1-2).
@@ -82,8 +84,8 @@ fn appendix_a(p: &Paper) -> (DMatrix<f64>, DMatrix<f64>, DMatrix<f64>) {
             + r1 * r1 * sum(&kb)
             + r1 * r1 * sum(&kc);
         k[(1, 2)] = -r1 * dot(&kb, &sb) - r1 * (s2 - r2) * sum(&kc);
-        k[(2, 2)] = dot(&kb, &sb.iter().map(|x| x * x).collect::<Vec<_>>())
-            + (s2 - r2).powi(2) * sum(&kc);
+        k[(2, 2)] =
+            dot(&kb, &sb.iter().map(|x| x * x).collect::<Vec<_>>()) + (s2 - r2).powi(2) * sum(&kc);
         if p.c.is_some() {
             k[(0, 3)] = dot(&kc, &sc);
             k[(1, 3)] = -r1 * dot(&kc, &sc);
@@ -169,7 +171,13 @@ fn b_double_matches_appendix_a() {
             ib: 10488.0,
             s2: 5.369,
             lb: vec![-1.531, -2.931, -4.331],
-            c: Some((-2.931, 27375.0, 15488.0, 5.895, vec![-1.705, -3.105, -4.505])),
+            c: Some((
+                -2.931,
+                27375.0,
+                15488.0,
+                5.895,
+                vec![-1.705, -3.105, -4.505],
+            )),
         },
     );
 }

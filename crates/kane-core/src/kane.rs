@@ -208,7 +208,11 @@ impl KanesMethod {
                 .rev()
                 .filter(|&j| !used[j])
                 .find(|&j| a.as_num(rows[i][j]).is_some_and(|r| !r.is_zero()))
-                .or_else(|| (0..q.len()).rev().find(|&j| !used[j] && !a.is_zero(rows[i][j])));
+                .or_else(|| {
+                    (0..q.len())
+                        .rev()
+                        .find(|&j| !used[j] && !a.is_zero(rows[i][j]))
+                });
             let Some(j) = pick else {
                 return Err(KaneError::SingularConstraints {
                     coordinate: format!("constraint {i}"),
@@ -229,12 +233,21 @@ impl KanesMethod {
                 }
             }
         }
-        let ind = q.iter().zip(&used).filter(|(_, u)| !**u).map(|(s, _)| *s).collect();
+        let ind = q
+            .iter()
+            .zip(&used)
+            .filter(|(_, u)| !**u)
+            .map(|(s, _)| *s)
+            .collect();
         Ok(KanesMethod::new(ind, dep, constraints))
     }
 
     /// Form Kane's equations for `system`.
-    pub fn kanes_equations(&self, a: &mut Arena, system: &mut System) -> Result<Equations, KaneError> {
+    pub fn kanes_equations(
+        &self,
+        a: &mut Arena,
+        system: &mut System,
+    ) -> Result<Equations, KaneError> {
         if self.constraints.len() != self.q_dep.len() {
             return Err(KaneError::ConstraintCount {
                 constraints: self.constraints.len(),
@@ -322,7 +335,11 @@ impl KanesMethod {
                 let iw = i_dot(a, &w);
                 let gyro = cross3(a, &w, &iw);
                 let ia = i_dot(a, &alpha_rest);
-                let rest = [a.add(ia[0], gyro[0]), a.add(ia[1], gyro[1]), a.add(ia[2], gyro[2])];
+                let rest = [
+                    a.add(ia[0], gyro[0]),
+                    a.add(ia[1], gyro[1]),
+                    a.add(ia[2], gyro[2]),
+                ];
                 for &(r, ref wr_r) in &wr {
                     let iwr = i_dot(a, wr_r);
                     for &(s, ref wr_s) in &wr {

@@ -1,5 +1,7 @@
 //! kane-core: Kane's method for multibody vehicle models, symbolically.
 #![warn(missing_docs)]
+// Index loops mirror the matrix formulas they implement; iterator chains would hide them.
+#![allow(clippy::needless_range_loop)]
 
 pub mod codegen;
 pub mod kane;

@@ -191,7 +191,13 @@ pub fn derive(vehicle: &Vehicle) -> Result<Derivation, ModelError> {
     for &u in &topo.order {
         let unit = &vehicle.units[u];
         let uname = &unit.name;
-        let mass = p.get(&mut a, &unit.mass, &format!("{uname}.mass"), &format!("M_{{\\mathrm{{{}}}}}", tex_id(uname)), "kg")?;
+        let mass = p.get(
+            &mut a,
+            &unit.mass,
+            &format!("{uname}.mass"),
+            &format!("M_{{\\mathrm{{{}}}}}", tex_id(uname)),
+            "kg",
+        )?;
         if let Some(th) = pitch_q[u] {
             let th = a.sym(th);
             let angle = a.neg(th);
@@ -205,9 +211,25 @@ pub fn derive(vehicle: &Vehicle) -> Result<Derivation, ModelError> {
                 let (zc, _) = a.coordinate(&format!("{uname}.z"));
                 q_dep.push(xi);
                 q_dep.push(zc);
-                let front = vehicle.units.iter().position(|x| x.name == hitch.front).expect("checked");
-                let hf = p.get(&mut a, &hitch.front_x, &format!("{}.front_x", hitch.name), &format!("r_{{\\mathrm{{{}}}}}", tex_id(&hitch.name)), "m")?;
-                let hr = p.get(&mut a, &hitch.rear_x, &format!("{}.rear_x", hitch.name), &format!("s_{{\\mathrm{{{}}}}}", tex_id(&hitch.name)), "m")?;
+                let front = vehicle
+                    .units
+                    .iter()
+                    .position(|x| x.name == hitch.front)
+                    .expect("checked");
+                let hf = p.get(
+                    &mut a,
+                    &hitch.front_x,
+                    &format!("{}.front_x", hitch.name),
+                    &format!("r_{{\\mathrm{{{}}}}}", tex_id(&hitch.name)),
+                    "m",
+                )?;
+                let hr = p.get(
+                    &mut a,
+                    &hitch.rear_x,
+                    &format!("{}.rear_x", hitch.name),
+                    &format!("s_{{\\mathrm{{{}}}}}", tex_id(&hitch.name)),
+                    "m",
+                )?;
                 let d = a.sub(hf, hr);
                 x0[u] = a.add(x0[front], d);
                 (a.sym(xi), a.sym(zc))
@@ -218,7 +240,13 @@ pub fn derive(vehicle: &Vehicle) -> Result<Derivation, ModelError> {
         cg[u] = sys.locate(&format!("{uname}*"), System::O, offset);
         match &unit.pitch_inertia {
             Some(iv) => {
-                let i3 = p.get(&mut a, iv, &format!("{uname}.pitch_inertia"), &format!("I_{{\\mathrm{{{}}}}}", tex_id(uname)), "kg m^2")?;
+                let i3 = p.get(
+                    &mut a,
+                    iv,
+                    &format!("{uname}.pitch_inertia"),
+                    &format!("I_{{\\mathrm{{{}}}}}", tex_id(uname)),
+                    "kg m^2",
+                )?;
                 let inertia = Dyadic::diagonal(&a, frame[u], [zero, zero, i3]);
                 sys.add_rigid_body(uname, cg[u], frame[u], mass, inertia);
             }
@@ -226,11 +254,19 @@ pub fn derive(vehicle: &Vehicle) -> Result<Derivation, ModelError> {
         }
         if let Some(h) = topo.parent_hitch[u] {
             let hitch = &vehicle.hitches[h];
-            let front = vehicle.units.iter().position(|x| x.name == hitch.front).expect("checked");
+            let front = vehicle
+                .units
+                .iter()
+                .position(|x| x.name == hitch.front)
+                .expect("checked");
             let hf = p.by_name[&param_name(&hitch.front_x, &format!("{}.front_x", hitch.name))];
             let hr = p.by_name[&param_name(&hitch.rear_x, &format!("{}.rear_x", hitch.name))];
             let on_front = Vector::new(frame[front], [hf, zero, zero]);
-            let pf = sys.locate(&format!("{}@{}", hitch.name, hitch.front), cg[front], on_front);
+            let pf = sys.locate(
+                &format!("{}@{}", hitch.name, hitch.front),
+                cg[front],
+                on_front,
+            );
             let on_rear = Vector::new(frame[u], [hr, zero, zero]);
             let pr = sys.locate(&format!("{}@{}", hitch.name, uname), cg[u], on_rear);
             let rf = sys.pos(&mut a, pf);
@@ -245,14 +281,34 @@ pub fn derive(vehicle: &Vehicle) -> Result<Derivation, ModelError> {
     // Axles and tyres.
     let mut contacts = Vec::new();
     for axle in &vehicle.axles {
-        let u = vehicle.units.iter().position(|x| x.name == axle.unit).expect("checked");
+        let u = vehicle
+            .units
+            .iter()
+            .position(|x| x.name == axle.unit)
+            .expect("checked");
         let an = &axle.name;
-        let x = p.get(&mut a, &axle.x, &format!("{an}.x"), &format!("L_{{\\mathrm{{{}}}}}", tex_id(an)), "m")?;
-        let attach = sys.locate(&format!("{an}@{}", axle.unit), cg[u], Vector::new(frame[u], [x, zero, zero]));
+        let x = p.get(
+            &mut a,
+            &axle.x,
+            &format!("{an}.x"),
+            &format!("L_{{\\mathrm{{{}}}}}", tex_id(an)),
+            "m",
+        )?;
+        let attach = sys.locate(
+            &format!("{an}@{}", axle.unit),
+            cg[u],
+            Vector::new(frame[u], [x, zero, zero]),
+        );
         let attach_pos = sys.pos(&mut a, attach);
         let attach_x = sys.dot(&mut a, &n1, &attach_pos);
         let mass = match &axle.mass {
-            Some(m) => Some(p.get(&mut a, m, &format!("{an}.mass"), &format!("m_{{\\mathrm{{{}}}}}", tex_id(an)), "kg")?),
+            Some(m) => Some(p.get(
+                &mut a,
+                m,
+                &format!("{an}.mass"),
+                &format!("m_{{\\mathrm{{{}}}}}", tex_id(an)),
+                "kg",
+            )?),
             None => None,
         };
         let (top, dof) = match &axle.suspension {
@@ -263,8 +319,20 @@ pub fn derive(vehicle: &Vehicle) -> Result<Derivation, ModelError> {
                 let za = a.sym(za);
                 let off = Vector::new(System::N, [attach_x, za, zero]);
                 let pt = sys.locate(an, System::O, off);
-                let ks = p.get(&mut a, &s.stiffness, &format!("{an}.k_s"), &format!("k_{{s,\\mathrm{{{}}}}}", tex_id(an)), "N/m")?;
-                let cs = p.get(&mut a, &s.damping, &format!("{an}.c_s"), &format!("c_{{s,\\mathrm{{{}}}}}", tex_id(an)), "N s/m")?;
+                let ks = p.get(
+                    &mut a,
+                    &s.stiffness,
+                    &format!("{an}.k_s"),
+                    &format!("k_{{s,\\mathrm{{{}}}}}", tex_id(an)),
+                    "N/m",
+                )?;
+                let cs = p.get(
+                    &mut a,
+                    &s.damping,
+                    &format!("{an}.c_s"),
+                    &format!("c_{{s,\\mathrm{{{}}}}}", tex_id(an)),
+                    "N s/m",
+                )?;
                 sys.add_spring_damper(&mut a, attach, pt, &n2, ks, cs);
                 sys.add_particle(an, pt, mass.expect("checked: suspended axles have mass"));
                 (pt, Some(dofs.len() - 1))
@@ -282,11 +350,29 @@ pub fn derive(vehicle: &Vehicle) -> Result<Derivation, ModelError> {
         let wexpr = a.sym(w);
         let road_off = Vector::new(System::N, [top_x, wexpr, zero]);
         let road = sys.locate(&format!("{an}.road"), System::O, road_off);
-        let kt = p.get(&mut a, &axle.tyre.stiffness, &format!("{an}.k_t"), &format!("k_{{t,\\mathrm{{{}}}}}", tex_id(an)), "N/m")?;
-        let ct = p.get(&mut a, &axle.tyre.damping, &format!("{an}.c_t"), &format!("c_{{t,\\mathrm{{{}}}}}", tex_id(an)), "N s/m")?;
+        let kt = p.get(
+            &mut a,
+            &axle.tyre.stiffness,
+            &format!("{an}.k_t"),
+            &format!("k_{{t,\\mathrm{{{}}}}}", tex_id(an)),
+            "N/m",
+        )?;
+        let ct = p.get(
+            &mut a,
+            &axle.tyre.damping,
+            &format!("{an}.c_t"),
+            &format!("c_{{t,\\mathrm{{{}}}}}", tex_id(an)),
+            "N s/m",
+        )?;
         sys.add_spring_damper(&mut a, top, road, &n2, kt, ct);
         let given_load_kg = match vehicle.axle_loads_kg.get(an) {
-            Some(v) => Some(p.get(&mut a, v, &format!("{an}.load_kg"), &format!("W_{{\\mathrm{{{}}}}}", tex_id(an)), "kg")?),
+            Some(v) => Some(p.get(
+                &mut a,
+                v,
+                &format!("{an}.load_kg"),
+                &format!("W_{{\\mathrm{{{}}}}}", tex_id(an)),
+                "kg",
+            )?),
             None => None,
         };
         let x_global = a.add(x0[u], x);
@@ -318,7 +404,11 @@ pub fn derive(vehicle: &Vehicle) -> Result<Derivation, ModelError> {
     let outputs = output_exprs(&a, &linear, &contacts, gravity);
     let inputs: Vec<SymbolId> = parameters.iter().map(|p| p.symbol).collect();
     let tape = Tape::compile_with_inputs(&a, &outputs, &inputs);
-    debug_assert_eq!(tape.inputs().len(), parameters.len(), "every tape input is a parameter");
+    debug_assert_eq!(
+        tape.inputs().len(),
+        parameters.len(),
+        "every tape input is a parameter"
+    );
     Ok(Derivation {
         name: vehicle.name.clone(),
         arena: a,
@@ -400,8 +490,11 @@ impl Derivation {
         }
         let outputs = self.tape.eval(values);
         let dofs: Vec<&str> = self.dofs.iter().map(String::as_str).collect();
-        let axles: Vec<(&str, Option<usize>)> =
-            self.contacts.iter().map(|c| (c.axle.as_str(), c.dof)).collect();
+        let axles: Vec<(&str, Option<usize>)> = self
+            .contacts
+            .iter()
+            .map(|c| (c.axle.as_str(), c.dof))
+            .collect();
         crate::numeric::assemble(
             &crate::numeric::VehicleLayout {
                 name: &self.name,

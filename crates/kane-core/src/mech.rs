@@ -37,7 +37,9 @@ impl Vector {
 
     /// A vector with measure numbers `c` in frame `f`.
     pub fn new(f: FrameId, c: [Expr; 3]) -> Vector {
-        Vector { parts: vec![(f, c)] }
+        Vector {
+            parts: vec![(f, c)],
+        }
     }
 
     /// The parts (frame, measure numbers).
@@ -386,7 +388,9 @@ impl System {
             ];
             out = out.add(a, &Vector::new(g, dc));
             if g != f {
-                let w = self.frames[g.0].omega.sub(a, &self.frames[f.0].omega.clone());
+                let w = self.frames[g.0]
+                    .omega
+                    .sub(a, &self.frames[f.0].omega.clone());
                 let part = Vector::new(g, c);
                 let x = self.cross(a, &w, &part);
                 out = out.add(a, &x);

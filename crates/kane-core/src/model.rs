@@ -314,12 +314,16 @@ impl Vehicle {
     pub fn value(&self, v: &Value, place: &str) -> Result<f64, ModelError> {
         match v {
             Value::Num(x) => Ok(*x),
-            Value::Param(p) => self.parameters.get(p).copied().ok_or_else(|| ModelError::Unknown {
-                place: place.to_string(),
-                kind: "parameter",
-                name: p.clone(),
-                hint: did_you_mean(p, self.parameters.keys().map(String::as_str)),
-            }),
+            Value::Param(p) => self
+                .parameters
+                .get(p)
+                .copied()
+                .ok_or_else(|| ModelError::Unknown {
+                    place: place.to_string(),
+                    kind: "parameter",
+                    name: p.clone(),
+                    hint: did_you_mean(p, self.parameters.keys().map(String::as_str)),
+                }),
         }
     }
 
@@ -383,7 +387,9 @@ impl Vehicle {
             }
             parent[r] = Some(k);
         }
-        let roots: Vec<usize> = (0..self.units.len()).filter(|&u| parent[u].is_none()).collect();
+        let roots: Vec<usize> = (0..self.units.len())
+            .filter(|&u| parent[u].is_none())
+            .collect();
         // Follow parents from every unit: a cycle never reaches a root.
         for u in 0..self.units.len() {
             let mut cur = u;
@@ -457,15 +463,27 @@ impl Vehicle {
                 positive(&place, "mass", self.value(m, &place)?)?;
             }
             if let Some(s) = &a.suspension {
-                positive(&place, "suspension stiffness", self.value(&s.stiffness, &place)?)?;
-                non_negative(&place, "suspension damping", self.value(&s.damping, &place)?)?;
+                positive(
+                    &place,
+                    "suspension stiffness",
+                    self.value(&s.stiffness, &place)?,
+                )?;
+                non_negative(
+                    &place,
+                    "suspension damping",
+                    self.value(&s.damping, &place)?,
+                )?;
                 if a.mass.is_none() {
                     return Err(ModelError::Topology(format!(
                         "{place} has a suspension but no mass: give it a mass, or drop the suspension to put the tyre directly under the unit"
                     )));
                 }
             }
-            positive(&place, "tyre stiffness", self.value(&a.tyre.stiffness, &place)?)?;
+            positive(
+                &place,
+                "tyre stiffness",
+                self.value(&a.tyre.stiffness, &place)?,
+            )?;
             non_negative(&place, "tyre damping", self.value(&a.tyre.damping, &place)?)?;
         }
         for (axle, load) in &self.axle_loads_kg {
@@ -487,8 +505,7 @@ impl Vehicle {
                         place: "static_loads: Given".into(),
                         kind: "axle load for axle",
                         name: a.name.clone(),
-                        hint: " (add it to axle_loads_kg, or use static_loads: Equilibrium)"
-                            .into(),
+                        hint: " (add it to axle_loads_kg, or use static_loads: Equilibrium)".into(),
                     });
                 }
             }

@@ -324,7 +324,11 @@ pub fn assemble(
     let n = layout.dofs.len();
     let nc = layout.axles.len();
     let shape = crate::lower::OutputLayout { n, nc };
-    assert_eq!(out.len(), shape.len(), "output vector does not match the layout");
+    assert_eq!(
+        out.len(),
+        shape.len(),
+        "output vector does not match the layout"
+    );
     let mut at = 0;
     let mut take = |len: usize| {
         let s = &out[at..at + len];

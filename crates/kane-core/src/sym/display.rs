@@ -74,7 +74,11 @@ impl<'a> Printer<'a> {
                 out.push_str(f);
                 out.push_str(if self.latex.is_some() { "\\left(" } else { "(" });
                 self.write(*a, out);
-                out.push_str(if self.latex.is_some() { "\\right)" } else { ")" });
+                out.push_str(if self.latex.is_some() {
+                    "\\right)"
+                } else {
+                    ")"
+                });
             }
             Node::Add(c0, ts) => {
                 let mut first = true;
@@ -111,7 +115,11 @@ impl<'a> Printer<'a> {
 
     fn product(&self, fs: &[(Expr, i32)], out: &mut String) {
         let num: Vec<(Expr, i32)> = fs.iter().copied().filter(|f| f.1 > 0).collect();
-        let den: Vec<(Expr, i32)> = fs.iter().map(|&(b, k)| (b, -k)).filter(|f| f.1 > 0).collect();
+        let den: Vec<(Expr, i32)> = fs
+            .iter()
+            .map(|&(b, k)| (b, -k))
+            .filter(|f| f.1 > 0)
+            .collect();
         let latex = self.latex.is_some();
         let part = |list: &[(Expr, i32)], out: &mut String| {
             if list.is_empty() {

@@ -484,7 +484,10 @@ impl Arena {
     fn odd_split(&mut self, a: Expr) -> (bool, Expr) {
         let negative = match self.node(a) {
             Node::Num(r) => r.is_negative(),
-            Node::Add(c0, terms) => terms.first().map(|t| t.1.is_negative()).unwrap_or(c0.is_negative()),
+            Node::Add(c0, terms) => terms
+                .first()
+                .map(|t| t.1.is_negative())
+                .unwrap_or(c0.is_negative()),
             _ => false,
         };
         if negative {
@@ -789,7 +792,7 @@ impl Accumulator {
         };
         let one = a.one();
         let mine: Vec<(Expr, Rational)> = std::iter::once((one, self.constant))
-            .chain(self.terms.into_iter())
+            .chain(self.terms)
             .filter(|(_, c)| !c.is_zero())
             .collect();
         for &(m1, c1) in &mine {
@@ -805,8 +808,11 @@ impl Accumulator {
     }
 
     fn build(self, a: &mut Arena) -> Expr {
-        let mut terms: Vec<(Expr, Rational)> =
-            self.terms.into_iter().filter(|(_, c)| !c.is_zero()).collect();
+        let mut terms: Vec<(Expr, Rational)> = self
+            .terms
+            .into_iter()
+            .filter(|(_, c)| !c.is_zero())
+            .collect();
         terms.sort_unstable_by_key(|t| t.0);
         match terms.as_slice() {
             [] => a.num(self.constant),

@@ -136,7 +136,10 @@ impl std::ops::Mul for Rational {
 impl std::ops::Div for Rational {
     type Output = Rational;
     fn div(self, o: Rational) -> Rational {
-        self * o.recip()
+        Rational::from_i128(
+            self.num as i128 * o.den as i128,
+            self.den as i128 * o.num as i128,
+        )
     }
 }
 
@@ -181,9 +184,15 @@ mod tests {
         let a = Rational::new(2, 4);
         assert_eq!(a, Rational::new(1, 2));
         assert_eq!(a + a, Rational::ONE);
-        assert_eq!(Rational::new(1, 3) - Rational::new(1, 2), Rational::new(-1, 6));
+        assert_eq!(
+            Rational::new(1, 3) - Rational::new(1, 2),
+            Rational::new(-1, 6)
+        );
         assert_eq!(Rational::new(-3, -9), Rational::new(1, 3));
         assert_eq!(Rational::new(2, 3).powi(-2), Rational::new(9, 4));
-        assert_eq!(Rational::new(2, 3) / Rational::new(4, 9), Rational::new(3, 2));
+        assert_eq!(
+            Rational::new(2, 3) / Rational::new(4, 9),
+            Rational::new(3, 2)
+        );
     }
 }

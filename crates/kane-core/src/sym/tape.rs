@@ -105,8 +105,16 @@ impl Tape {
 
     /// Evaluate: `inputs` in [`Tape::inputs`] order, results into `out` (one per output).
     pub fn eval_into(&self, inputs: &[f64], scratch: &mut Vec<f64>, out: &mut [f64]) {
-        assert_eq!(inputs.len(), self.inputs.len(), "wrong number of tape inputs");
-        assert_eq!(out.len(), self.outputs.len(), "wrong number of tape outputs");
+        assert_eq!(
+            inputs.len(),
+            self.inputs.len(),
+            "wrong number of tape inputs"
+        );
+        assert_eq!(
+            out.len(),
+            self.outputs.len(),
+            "wrong number of tape outputs"
+        );
         scratch.clear();
         scratch.reserve(self.ops.len());
         for op in &self.ops {
@@ -119,8 +127,7 @@ impl Tape {
                     [start as usize..(start + len) as usize]
                     .iter()
                     .fold(c0, |acc, &(s, c)| acc + c * scratch[s as usize]),
-                TapeOp::Mul { start, len } => self.factors
-                    [start as usize..(start + len) as usize]
+                TapeOp::Mul { start, len } => self.factors[start as usize..(start + len) as usize]
                     .iter()
                     .fold(1.0, |acc, &(s, k)| acc * scratch[s as usize].powi(k)),
             };
@@ -192,8 +199,10 @@ impl Compiler<'_> {
             Node::Sin(a) => TapeOp::Sin(self.slot(*a)),
             Node::Cos(a) => TapeOp::Cos(self.slot(*a)),
             Node::Add(c0, ts) => {
-                let ts: Vec<(u32, f64)> =
-                    ts.iter().map(|&(t, c)| (self.slot(t), c.to_f64())).collect();
+                let ts: Vec<(u32, f64)> = ts
+                    .iter()
+                    .map(|&(t, c)| (self.slot(t), c.to_f64()))
+                    .collect();
                 let start = self.tape.terms.len() as u32;
                 self.tape.terms.extend_from_slice(&ts);
                 TapeOp::Add {

@@ -120,9 +120,11 @@ fn eval_dual(a: &Arena, e: Expr, vals: &FxHashMap<SymbolId, Dual64>) -> Dual64 {
         Node::Sym(s) => vals[s],
         Node::Sin(x) => eval_dual(a, *x, vals).sin(),
         Node::Cos(x) => eval_dual(a, *x, vals).cos(),
-        Node::Add(c0, ts) => ts.iter().fold(Dual64::from_re(c0.to_f64()), |acc, &(t, c)| {
-            acc + eval_dual(a, t, vals) * c.to_f64()
-        }),
+        Node::Add(c0, ts) => ts
+            .iter()
+            .fold(Dual64::from_re(c0.to_f64()), |acc, &(t, c)| {
+                acc + eval_dual(a, t, vals) * c.to_f64()
+            }),
         Node::Mul(fs) => fs.iter().fold(Dual64::from_re(1.0), |acc, &(b, k)| {
             acc * eval_dual(a, b, vals).powi(k)
         }),
@@ -182,7 +184,11 @@ fn shared_subexpressions_do_not_blow_up() {
     let sx = a.find_symbol("x").unwrap();
     let before = a.len();
     let d = a.diff(e, sx);
-    assert!(a.len() - before < 500, "derivative grew the arena by {}", a.len() - before);
+    assert!(
+        a.len() - before < 500,
+        "derivative grew the arena by {}",
+        a.len() - before
+    );
     let tape = Tape::compile(&a, &[d]);
     assert!(tape.ops().len() < 500);
 }
@@ -194,9 +200,19 @@ fn tape_matches_direct_evaluation() {
     let q = a.div(s, y);
     let e = a.add(q, x);
     let tape = Tape::compile(&a, &[e]);
-    let vals = |s: SymbolId| if a.symbol_info(s).name == "x" { 0.4 } else { 2.0 };
+    let vals = |s: SymbolId| {
+        if a.symbol_info(s).name == "x" {
+            0.4
+        } else {
+            2.0
+        }
+    };
     let inputs: Vec<f64> = tape.inputs().iter().map(|&s| vals(s)).collect();
-    approx::assert_relative_eq!(tape.eval(&inputs)[0], 0.4f64.sin() / 2.0 + 0.4, epsilon = 1e-15);
+    approx::assert_relative_eq!(
+        tape.eval(&inputs)[0],
+        0.4f64.sin() / 2.0 + 0.4,
+        epsilon = 1e-15
+    );
     approx::assert_relative_eq!(a.eval(e, &vals), 0.4f64.sin() / 2.0 + 0.4, epsilon = 1e-15);
 }
 

@@ -2,6 +2,7 @@
 
 use clap::{Parser, Subcommand};
 
+mod run;
 mod vehicle;
 
 /// Vehicle-bridge interaction by Kane's method.
@@ -17,6 +18,8 @@ enum Command {
     /// Inspect vehicle models: list, matrices, frequencies.
     #[command(subcommand)]
     Vehicle(vehicle::VehicleCommand),
+    /// Drive a vehicle over a viaduct: DAF per span and VAF.
+    Run(Box<run::RunArgs>),
 }
 
 /// Errors of the command line, each with its exit code.
@@ -44,9 +47,38 @@ impl CliError {
     }
 }
 
+/// Resolve a vehicle given on the command line: a path to a `.ron` file (or any existing
+/// file), else a built-in name.
+pub fn load_vehicle(spec: &str) -> Result<kane_core::Vehicle, CliError> {
+    let path = std::path::Path::new(spec);
+    if spec.ends_with(".ron") || path.is_file() {
+        let src = std::fs::read_to_string(path)
+            .map_err(|e| CliError::Input(format!("cannot read vehicle file `{spec}`: {e}")))?;
+        return kane_core::Vehicle::from_ron_named(&src, spec)
+            .map_err(|e| CliError::Input(e.to_string()));
+    }
+    vehicles::lookup(spec).map_err(|e| CliError::Input(e.to_string()))
+}
+
+/// The linear model of a vehicle, with an optional override of its static-load choice.
+pub fn load_linear_vehicle(
+    spec: &str,
+    loads: Option<kane_core::StaticLoads>,
+) -> Result<kane_core::numeric::LinearVehicle, CliError> {
+    let v = load_vehicle(spec)?;
+    let d = kane_core::derive(&v).map_err(model_error)?;
+    d.linear_vehicle_with(&d.defaults(), loads.unwrap_or(d.static_loads))
+        .map_err(model_error)
+}
+
+fn model_error(e: kane_core::ModelError) -> CliError {
+    CliError::Input(e.to_string())
+}
+
 /// Run a parsed command line.
 pub fn run(cli: Cli) -> Result<(), CliError> {
     match cli.command {
         Command::Vehicle(cmd) => vehicle::run(cmd),
+        Command::Run(args) => run::run(*args),
     }
 }

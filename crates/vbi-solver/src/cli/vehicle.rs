@@ -1,17 +1,175 @@
 //! `vbi vehicle ...`: list built-in vehicles, print matrices and natural frequencies.
 
-use clap::Subcommand;
+use std::io::Write;
 
-use super::CliError;
+use clap::{Subcommand, ValueEnum};
+use kane_core::StaticLoads;
+use kane_core::numeric::LinearVehicle;
+
+use super::{CliError, load_linear_vehicle, load_vehicle};
+
+/// Where static wheel loads come from, as named on the command line.
+#[derive(Copy, Clone, Debug, PartialEq, Eq, ValueEnum)]
+pub enum StaticLoadsArg {
+    /// The vehicle's given axle loads (the paper's Table 1 for the built-ins).
+    Given,
+    /// The model's own static equilibrium under gravity.
+    Equilibrium,
+}
+
+impl From<StaticLoadsArg> for StaticLoads {
+    fn from(a: StaticLoadsArg) -> StaticLoads {
+        match a {
+            StaticLoadsArg::Given => StaticLoads::Given,
+            StaticLoadsArg::Equilibrium => StaticLoads::Equilibrium,
+        }
+    }
+}
 
 #[derive(Debug, Subcommand)]
 pub(crate) enum VehicleCommand {
     /// List the built-in vehicles.
     List,
+    /// Print the linear model: M, C, K and the tyre contacts.
+    Matrices {
+        /// A built-in name (see `vbi vehicle list`) or a `.ron` file.
+        vehicle: String,
+        /// Print one JSON object (keys `dofs`, `mass`, `damping`, `stiffness`, `contacts`).
+        #[arg(long)]
+        json: bool,
+        /// Override the vehicle's static-load choice.
+        #[arg(long, value_enum)]
+        static_loads: Option<StaticLoadsArg>,
+    },
+    /// Print the undamped natural frequencies and the dominant DOF of each mode.
+    Frequencies {
+        /// A built-in name or a `.ron` file.
+        vehicle: String,
+    },
+    /// Check a vehicle description and report problems (exit 2 on any).
+    Check {
+        /// A built-in name or a `.ron` file.
+        vehicle: String,
+    },
 }
 
 pub(crate) fn run(cmd: VehicleCommand) -> Result<(), CliError> {
+    let mut out = std::io::stdout().lock();
     match cmd {
-        VehicleCommand::List => Ok(()),
+        VehicleCommand::List => {
+            writeln!(
+                out,
+                "{:<10} {:>4} {:>6}  description",
+                "name", "dof", "axles"
+            )?;
+            for name in vehicles::names() {
+                let v = vehicles::lookup(name).map_err(|e| CliError::Input(e.to_string()))?;
+                let lv = load_linear_vehicle(name, None)?;
+                writeln!(
+                    out,
+                    "{:<10} {:>4} {:>6}  {}",
+                    name,
+                    lv.ndof(),
+                    v.axles.len(),
+                    v.description
+                )?;
+            }
+        }
+        VehicleCommand::Matrices {
+            vehicle,
+            json,
+            static_loads,
+        } => {
+            let lv = load_linear_vehicle(&vehicle, static_loads.map(Into::into))?;
+            if json {
+                serde_json::to_writer_pretty(&mut out, &lv.to_json_value())
+                    .map_err(std::io::Error::other)?;
+                writeln!(out)?;
+            } else {
+                print_matrices(&mut out, &lv)?;
+            }
+        }
+        VehicleCommand::Frequencies { vehicle } => {
+            let lv = load_linear_vehicle(&vehicle, None)?;
+            let modes = lv
+                .modes()
+                .map_err(|e| CliError::Input(format!("vehicle `{vehicle}`: {e}")))?;
+            writeln!(out, "{:>4} {:>10}  dominant DOF", "mode", "f (Hz)")?;
+            for (k, f) in modes.frequencies_hz.iter().enumerate() {
+                // Dominance by the diagonal kinetic-energy share M_ii phi_i^2 / sum_j M_jj phi_j^2.
+                let phi = modes.shapes.column(k);
+                let energy: Vec<f64> = (0..lv.ndof())
+                    .map(|i| lv.mass[(i, i)] * phi[i] * phi[i])
+                    .collect();
+                let total: f64 = energy.iter().sum();
+                let share: Vec<f64> = energy.iter().map(|e| e / total).collect();
+                let (i, s) = share
+                    .iter()
+                    .enumerate()
+                    .max_by(|a, b| a.1.total_cmp(b.1))
+                    .expect("at least one DOF");
+                writeln!(
+                    out,
+                    "{:>4} {:>10.4}  {} ({:.0} %)",
+                    k + 1,
+                    f,
+                    lv.dofs[i],
+                    100.0 * s
+                )?;
+            }
+        }
+        VehicleCommand::Check { vehicle } => {
+            let v = load_vehicle(&vehicle)?;
+            let lv = load_linear_vehicle(&vehicle, None)?;
+            writeln!(
+                out,
+                "vehicle `{}`: {} units, {} hitches, {} axles, {} DOFs; static loads sum to {:.1} kg",
+                v.name,
+                v.units.len(),
+                v.hitches.len(),
+                v.axles.len(),
+                lv.ndof(),
+                lv.total_static_load() / 9.81
+            )?;
+        }
     }
+    Ok(())
+}
+
+fn print_matrices(out: &mut impl Write, lv: &LinearVehicle) -> std::io::Result<()> {
+    writeln!(
+        out,
+        "vehicle `{}`, {} DOFs (SI units, radians)",
+        lv.name,
+        lv.ndof()
+    )?;
+    writeln!(out, "DOFs: {}", lv.dofs.join(", "))?;
+    for (title, m) in [
+        ("mass M", &lv.mass),
+        ("damping C", &lv.damping),
+        ("stiffness K", &lv.stiffness),
+    ] {
+        writeln!(out, "\n{title}:")?;
+        for r in 0..m.nrows() {
+            let row: Vec<String> = (0..m.ncols())
+                .map(|c| format!("{:>12.5e}", m[(r, c)]))
+                .collect();
+            writeln!(out, "  {}", row.join(" "))?;
+        }
+    }
+    writeln!(out, "\ncontacts (front to rear):")?;
+    writeln!(
+        out,
+        "  {:<14} {:>5} {:>9} {:>12} {:>12} {:>12}",
+        "axle", "dof", "offset m", "k_t N/m", "c_t N s/m", "W N"
+    )?;
+    for c in &lv.contacts {
+        let dof = c.dof.map_or("-".to_string(), |d| d.to_string());
+        writeln!(
+            out,
+            "  {:<14} {:>5} {:>9.3} {:>12.5e} {:>12.5e} {:>12.1}",
+            c.axle, dof, c.offset_m, c.tyre_stiffness, c.tyre_damping, c.static_load_n
+        )?;
+    }
+    Ok(())
 }
