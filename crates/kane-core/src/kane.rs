@@ -564,10 +564,6 @@ impl Equations {
             .iter()
             .map(|&w| a.derivative_symbol(w).expect("inputs have rates"))
             .collect();
-        let mut rest_zero: FxHashMap<SymbolId, Expr> = FxHashMap::default();
-        for &s in self.u_ind.iter().chain(inputs).chain(&rates) {
-            rest_zero.insert(s, a.zero());
-        }
         let q0_mask = Arena::bloom_of(at_q0.keys().copied());
         let mut q0_memo = FxHashMap::default();
         let mut at = |a: &mut Arena, e: Expr| a.subst_memo(e, &at_q0, q0_mask, &mut q0_memo);
@@ -575,89 +571,50 @@ impl Equations {
         let mass = self.mass_matrix.map(a, &mut at);
         let amap = self.dependent_speeds.map(a, &mut at);
 
-        // Damping and input damping: differentiate the forcing at q0 in u and w'.
-        let f_q0: Vec<Expr> = self.forcing.iter().map(|&f| at(a, f)).collect();
-        let mut damping = SymMatrix::zeros(a, ni, ni);
-        let mut input_damping = SymMatrix::zeros(a, ni, inputs.len());
-        for (j, &u) in self.u_ind.iter().enumerate() {
-            let mut memo = FxHashMap::default();
-            for (i, &f) in f_q0.iter().enumerate() {
-                let d = a.diff_memo(f, u, &mut memo);
-                let d = a.subst(d, &rest_zero);
-                let d = a.neg(d);
-                damping.set(i, j, d);
-            }
-        }
-        for (j, &wd) in rates.iter().enumerate() {
-            let mut memo = FxHashMap::default();
-            for (i, &f) in f_q0.iter().enumerate() {
-                let d = a.diff_memo(f, wd, &mut memo);
-                let d = a.subst(d, &rest_zero);
-                input_damping.set(i, j, d);
-            }
-        }
-
-        // Stiffness and input stiffness: set speeds and rates to zero, differentiate in q, w.
-        let speeds_zero: FxHashMap<SymbolId, Expr> = self
-            .u_ind
-            .iter()
-            .chain(&rates)
-            .map(|&s| (s, a.zero()))
-            .collect();
-        let speeds_mask = Arena::bloom_of(speeds_zero.keys().copied());
-        let mut speeds_memo = FxHashMap::default();
-        let f_u0: Vec<Expr> = self
-            .forcing
-            .iter()
-            .map(|&f| a.subst_memo(f, &speeds_zero, speeds_mask, &mut speeds_memo))
-            .collect();
-        let mut w_zero: FxHashMap<SymbolId, Expr> = FxHashMap::default();
-        for &w in inputs {
-            w_zero.insert(w, a.zero());
-        }
-        let mut dq: Vec<Vec<Expr>> = Vec::new(); // dq[k][i] = d f_i / d q_k at op
-        for &q in self.q_ind.iter().chain(&self.q_dep) {
-            let mut memo = FxHashMap::default();
-            let col: Vec<Expr> = f_u0
-                .iter()
-                .map(|&f| {
-                    let d = a.diff_memo(f, q, &mut memo);
-                    let d = at(a, d);
-                    a.subst(d, &w_zero)
-                })
-                .collect();
-            dq.push(col);
-        }
+        // One first-order expansion of the forcing in every coordinate, speed, input and
+        // input rate at the operating point (speeds and inputs zero).
+        let mut vars: Vec<SymbolId> = self.q_ind.iter().chain(&self.q_dep).copied().collect();
+        let (nq, nd) = (vars.len(), self.q_dep.len());
+        vars.extend(&self.u_ind);
+        vars.extend(inputs);
+        vars.extend(&rates);
+        let jets = a.jets(&self.forcing, &vars, &at_q0);
+        let (u0, w0, wd0) = (nq, nq + ni, nq + ni + inputs.len());
+        let nw = inputs.len();
         let mut stiffness = SymMatrix::zeros(a, ni, ni);
-        for i in 0..ni {
-            for j in 0..ni {
-                let mut terms = vec![dq[j][i]];
-                for d in 0..self.q_dep.len() {
-                    let t = a.mul(dq[ni + d][i], amap.get(d, j));
-                    terms.push(t);
+        let mut damping = SymMatrix::zeros(a, ni, ni);
+        let mut input_stiffness = SymMatrix::zeros(a, ni, nw);
+        let mut input_damping = SymMatrix::zeros(a, ni, nw);
+        let mut static_force = Vec::with_capacity(ni);
+        for (i, (value, grad)) in jets.into_iter().enumerate() {
+            static_force.push(value);
+            let mut k_terms: Vec<Vec<Expr>> = vec![Vec::new(); ni];
+            for (v, d) in grad {
+                let v = v as usize;
+                if v < ni {
+                    k_terms[v].push(d);
+                } else if v < nq {
+                    // Through the constraints: dq_dep/dq_ind = A.
+                    for (j, terms) in k_terms.iter_mut().enumerate() {
+                        let t = a.mul(d, amap.get(v - ni, j));
+                        terms.push(t);
+                    }
+                } else if v < w0 {
+                    let d = a.neg(d);
+                    damping.set(i, v - u0, d);
+                } else if v < wd0 {
+                    input_stiffness.set(i, v - w0, d);
+                } else {
+                    input_damping.set(i, v - wd0, d);
                 }
+            }
+            for (j, terms) in k_terms.into_iter().enumerate() {
                 let s = a.sum(terms);
                 let s = a.neg(s);
                 stiffness.set(i, j, s);
             }
         }
-        let mut input_stiffness = SymMatrix::zeros(a, ni, inputs.len());
-        for (j, &w) in inputs.iter().enumerate() {
-            let mut memo = FxHashMap::default();
-            for (i, &f) in f_u0.iter().enumerate() {
-                let d = a.diff_memo(f, w, &mut memo);
-                let d = at(a, d);
-                let d = a.subst(d, &w_zero);
-                input_stiffness.set(i, j, d);
-            }
-        }
-        let static_force = f_u0
-            .iter()
-            .map(|&f| {
-                let f = at(a, f);
-                a.subst(f, &w_zero)
-            })
-            .collect();
+        let _ = nd;
         Linearized {
             mass,
             damping,

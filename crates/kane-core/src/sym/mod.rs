@@ -17,10 +17,12 @@
 //! linear in the number of distinct nodes, never exponential in repeated subexpressions.
 
 mod display;
+mod jet;
 mod rational;
 mod tape;
 
 pub use display::{LatexNames, Printer};
+pub use jet::Jet;
 pub use rational::Rational;
 pub use tape::{Tape, TapeOp};
 

@@ -226,3 +226,43 @@ fn printing() {
     let p = Printer::plain(&a).print(e);
     assert!(p == "2*y - sin(x)" || p == "-sin(x) + 2*y", "{p}");
 }
+
+#[test]
+fn jets_equal_derivatives_at_the_point() {
+    // The one-pass first-order expansion must agree with per-variable differentiation
+    // followed by substitution, exactly (both are canonical expressions).
+    let mut seed = 0xD1B5_4A32_D192_ED03u64;
+    for _ in 0..100 {
+        let (mut a, x, y, z) = setup();
+        let e = random_expr(&mut a, &[x, y, z], &mut seed, 4);
+        let syms: Vec<SymbolId> = ["x", "y"]
+            .iter()
+            .map(|n| a.find_symbol(n).unwrap())
+            .collect();
+        let half = a.num(Rational::new(1, 2));
+        let point: FxHashMap<SymbolId, Expr> = [(syms[0], half)].into_iter().collect();
+        let jets = a.jets(&[e], &syms, &point);
+        let (value, grad) = &jets[0];
+        let mut full = point.clone();
+        full.insert(syms[1], a.zero());
+        assert_eq!(*value, a.subst(e, &full));
+        for (k, &s) in syms.iter().enumerate() {
+            let d = a.diff(e, s);
+            let d = a.subst(d, &full);
+            let from_jet = grad
+                .iter()
+                .find(|g| g.0 as usize == k)
+                .map_or(a.zero(), |g| g.1);
+            // Compare numerically: both are exact, but quotient atoms may differ in form.
+            let val = |sy: SymbolId| {
+                if a.symbol_info(sy).name == "z" {
+                    0.37
+                } else {
+                    0.0
+                }
+            };
+            let (p, q) = (a.eval(d, &val), a.eval(from_jet, &val));
+            assert!((p - q).abs() <= 1e-9 * p.abs().max(1.0), "{p} vs {q}");
+        }
+    }
+}
