@@ -180,6 +180,19 @@ impl SpanModel {
         }
     }
 
+    /// As [`SpanModel::shapes_into`] from `sin` and `cos` of `pi x / L` (no trigonometry).
+    #[inline]
+    pub fn shapes_from_phase(&self, sin: f64, cos: f64, out: &mut [f64]) {
+        let two_c = 2.0 * cos;
+        let (mut prev, mut cur) = (0.0, sin);
+        for v in out.iter_mut() {
+            *v = self.amplitude * cur;
+            let next = two_c * cur - prev;
+            prev = cur;
+            cur = next;
+        }
+    }
+
     /// Mass-normalized shapes at `x`, allocated.
     pub fn shapes(&self, x: f64) -> Vec<f64> {
         let mut v = vec![0.0; self.modes()];

@@ -235,6 +235,9 @@ pub struct State<'a> {
 /// Marker in [`State::contact_span`] for a tyre off the bridge.
 pub const OFF_BRIDGE: usize = usize::MAX;
 
+/// Marker of a coupling row that is not a unit vector.
+const DENSE: usize = usize::MAX;
+
 /// Step-by-step interface shared by the structured and the dense stepper, for other
 /// simulators that drive the coupled system themselves.
 pub trait Stepper {
@@ -374,9 +377,21 @@ pub struct FastStepper<'s> {
     ct: Vec<f64>,
     w: Vec<f64>,
     offset: Vec<f64>,
+    /// Index of the single unit entry of `g_i`, or [`DENSE`] when `g_i` is a combination.
+    gunit: Vec<usize>,
+    /// Per span: `sin`, `cos` of the phase advance `pi v dt / L` per step.
+    rot_s: Vec<f64>,
+    rot_c: Vec<f64>,
     // Workspace.
     maxm: usize,
     phi: Vec<f64>,
+    /// `psi_i = D^-1 phi_i` on the tyre's span.
+    psi: Vec<f64>,
+    /// `sin`, `cos` of each tyre's phase on its span.
+    sn: Vec<f64>,
+    cs: Vec<f64>,
+    /// Span whose phase `sn`, `cs` track (starts off the bridge: first step locates).
+    tspan: Vec<usize>,
     r: Vec<f64>,
     rd: Vec<f64>,
     ut: Vec<f64>,
@@ -463,8 +478,36 @@ impl<'s> FastStepper<'s> {
             ct: veh.contacts.iter().map(|c| c.tyre_damping).collect(),
             w: veh.contacts.iter().map(|c| c.static_load_n).collect(),
             offset: veh.contacts.iter().map(|c| c.offset_m).collect(),
+            gunit: veh
+                .contacts
+                .iter()
+                .map(|c| {
+                    let ones: Vec<usize> = (0..nv).filter(|&a| c.coupling[a] != 0.0).collect();
+                    if ones.len() == 1 && c.coupling[ones[0]] == 1.0 {
+                        ones[0]
+                    } else {
+                        DENSE
+                    }
+                })
+                .collect(),
+            rot_s: sys
+                .viaduct
+                .spans
+                .iter()
+                .map(|s| (std::f64::consts::PI * sys.speed * dt / s.length()).sin())
+                .collect(),
+            rot_c: sys
+                .viaduct
+                .spans
+                .iter()
+                .map(|s| (std::f64::consts::PI * sys.speed * dt / s.length()).cos())
+                .collect(),
             maxm,
             phi: vec![0.0; nt * maxm],
+            psi: vec![0.0; nt * maxm],
+            sn: vec![0.0; nt],
+            cs: vec![0.0; nt],
+            tspan: vec![OFF_BRIDGE; nt],
             r: vec![0.0; nt],
             rd: vec![0.0; nt],
             ut: vec![0.0; n],
@@ -506,23 +549,54 @@ impl Stepper for FastStepper<'_> {
         let t1 = (self.st.step + 1) as f64 * dt;
         let xf = sys.start_x + sys.speed * t1;
 
-        // 1. Contact geometry and road input at t_{n+1}.
+        // 1. Contact geometry and road input at t_{n+1}. A tyre that stays on its span
+        //    advances its phase theta = pi x / L by a fixed rotation (no trigonometry); on
+        //    entering a span the phase is set exactly.
         for i in 0..nt {
             let x = xf - self.offset[i];
             self.st.cx[i] = x;
-            let (r, slope) = sys.profile.eval(x);
+            let mut s = self.tspan[i];
+            let still = s != OFF_BRIDGE && {
+                let l0 = sys.viaduct.starts[s];
+                x >= l0 && x <= l0 + sys.viaduct.spans[s].length()
+            };
+            if still {
+                let (sn, cs) = (self.sn[i], self.cs[i]);
+                let (rs, rc) = (self.rot_s[s], self.rot_c[s]);
+                self.sn[i] = sn * rc + cs * rs;
+                self.cs[i] = cs * rc - sn * rs;
+            } else {
+                match sys.viaduct.locate(x) {
+                    Some((k, xl)) => {
+                        s = k;
+                        let (sn, cs) =
+                            (std::f64::consts::PI * xl / sys.viaduct.spans[k].length()).sin_cos();
+                        self.sn[i] = sn;
+                        self.cs[i] = cs;
+                    }
+                    None => s = OFF_BRIDGE,
+                }
+                self.tspan[i] = s;
+            }
+            self.st.cspan[i] = s;
+            let (r, slope) = if s == OFF_BRIDGE {
+                sys.profile.eval(x)
+            } else {
+                self.st.active[s] = true;
+                let span = &sys.viaduct.spans[s];
+                let m = span.modes();
+                let phi = &mut self.phi[i * maxm..i * maxm + m];
+                span.shapes_from_phase(self.sn[i], self.cs[i], phi);
+                let mo = self.offs[s] - nv;
+                let psi = &mut self.psi[i * maxm..i * maxm + m];
+                for j in 0..m {
+                    psi[j] = self.dinv[mo + j] * phi[j];
+                }
+                sys.profile
+                    .eval_on_span(x, s, x - sys.viaduct.starts[s], self.sn[i], self.cs[i])
+            };
             self.r[i] = r;
             self.rd[i] = sys.speed * slope;
-            let phi = &mut self.phi[i * maxm..(i + 1) * maxm];
-            match sys.viaduct.locate(x) {
-                Some((s, xl)) => {
-                    self.st.cspan[i] = s;
-                    self.st.active[s] = true;
-                    let m = sys.viaduct.spans[s].modes();
-                    sys.viaduct.spans[s].shapes_into(xl, &mut phi[..m]);
-                }
-                None => self.st.cspan[i] = OFF_BRIDGE,
-            }
         }
 
         // 2. Predictors u~ = u + dt v + (1/2 - beta) dt^2 a, v~ = v + (1 - gamma) dt a, on the
@@ -579,15 +653,21 @@ impl Stepper for FastStepper<'_> {
             let d = base - self.ct[i] * ny;
             self.d[i] = d;
             // Bridge row of C_c y: N_i c_i (N_i.y_eta - g_i.y_q).
-            let gi = &self.g[i * nv..(i + 1) * nv];
-            let mut gy = 0.0;
-            for a in 0..nv {
-                gy += gi[a] * (a1 * self.ut[a] - self.vt[a]);
-            }
+            let gy = match self.gunit[i] {
+                DENSE => {
+                    let gi = &self.g[i * nv..(i + 1) * nv];
+                    let mut gy = 0.0;
+                    for a in 0..nv {
+                        gy += gi[a] * (a1 * self.ut[a] - self.vt[a]);
+                    }
+                    gy
+                }
+                a => a1 * self.ut[a] - self.vt[a],
+            };
             let e = self.w[i] + d + self.ct[i] * gy;
-            let mo = o - nv;
+            let psi = &self.psi[i * maxm..i * maxm + m];
             for j in 0..m {
-                self.gb[o + j] -= self.dinv[mo + j] * phi[j] * e;
+                self.gb[o + j] -= psi[j] * e;
             }
         }
 
@@ -619,7 +699,6 @@ impl Stepper for FastStepper<'_> {
             let mut h = 0.0;
             if si != OFF_BRIDGE {
                 let (o, m) = (self.offs[si], sys.viaduct.spans[si].modes());
-                let mo = o - nv;
                 let phi_i = &self.phi[i * maxm..i * maxm + m];
                 for j in 0..m {
                     h += phi_i[j] * self.gb[o + j];
@@ -628,10 +707,10 @@ impl Stepper for FastStepper<'_> {
                     if self.st.cspan[k] != si {
                         continue;
                     }
-                    let phi_k = &self.phi[k * maxm..k * maxm + m];
+                    let psi_k = &self.psi[k * maxm..k * maxm + m];
                     let mut sik = 0.0;
                     for j in 0..m {
-                        sik += phi_i[j] * self.dinv[mo + j] * phi_k[j];
+                        sik += phi_i[j] * psi_k[j];
                     }
                     self.e[i * nt + k] += sik;
                     if k != i {
@@ -639,10 +718,16 @@ impl Stepper for FastStepper<'_> {
                     }
                 }
             }
-            let mut gq = 0.0;
-            for a in 0..nv {
-                gq += gi[a] * self.qf[a];
-            }
+            let gq = match self.gunit[i] {
+                DENSE => {
+                    let mut gq = 0.0;
+                    for a in 0..nv {
+                        gq += gi[a] * self.qf[a];
+                    }
+                    gq
+                }
+                a => self.qf[a],
+            };
             self.rhs[i] = h - gq;
         }
         if !cholesky_solve_in_place(&mut self.e, &mut self.rhs, nt) {
@@ -672,10 +757,9 @@ impl Stepper for FastStepper<'_> {
                 continue;
             }
             let (o, m) = (self.offs[s], sys.viaduct.spans[s].modes());
-            let mo = o - nv;
-            let phi = &self.phi[i * maxm..i * maxm + m];
+            let psi = &self.psi[i * maxm..i * maxm + m];
             for j in 0..m {
-                self.st.u[o + j] -= self.dinv[mo + j] * phi[j] * p[i];
+                self.st.u[o + j] -= psi[j] * p[i];
             }
         }
 
@@ -711,12 +795,18 @@ impl Stepper for FastStepper<'_> {
 
         // 8. Tyre forces on the deck.
         for i in 0..nt {
-            let gi = &self.g[i * nv..(i + 1) * nv];
-            let (mut gq, mut gv) = (0.0, 0.0);
-            for a in 0..nv {
-                gq += gi[a] * self.st.u[a];
-                gv += gi[a] * self.st.v[a];
-            }
+            let (gq, gv) = match self.gunit[i] {
+                DENSE => {
+                    let gi = &self.g[i * nv..(i + 1) * nv];
+                    let (mut gq, mut gv) = (0.0, 0.0);
+                    for a in 0..nv {
+                        gq += gi[a] * self.st.u[a];
+                        gv += gi[a] * self.st.v[a];
+                    }
+                    (gq, gv)
+                }
+                a => (self.st.u[a], self.st.v[a]),
+            };
             let (mut z, mut zd) = (0.0, 0.0);
             let s = self.st.cspan[i];
             if s != OFF_BRIDGE {

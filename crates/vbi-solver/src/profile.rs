@@ -445,8 +445,35 @@ impl RoadProfile {
         out
     }
 
+    /// As [`RoadProfile::eval`] for a point known to lie on span `k` (0-based) at local `xl`,
+    /// given `sin`/`cos` of `pi xl / L_k`: no search and no trigonometry for a sine hog. The
+    /// fast stepper's path.
+    pub fn eval_on_span(&self, x: f64, k: usize, xl: f64, sin: f64, cos: f64) -> (f64, f64) {
+        let s = &self.segments[k + 1];
+        let l = s.end - s.start;
+        let mut out = match &s.hog {
+            Hog::Sine(h) => (h * sin, h * PI / l * cos),
+            other => other.eval(xl, l),
+        };
+        if let Some(r) = &s.rough {
+            let (a, b) = r.eval(x);
+            out.0 += a;
+            out.1 += b;
+        }
+        if let Some(t) = &self.extra {
+            let (a, b) = t.eval(x);
+            out.0 += a;
+            out.1 += b;
+        }
+        out
+    }
+
     fn segment(&self, x: f64) -> Option<usize> {
-        let k = self.segments.partition_point(|s| s.end < x);
+        // A point on a joint belongs to the earlier span, as in `Viaduct::locate`, except that
+        // x = 0 belongs to span 1, not to the approach.
+        let k = self
+            .segments
+            .partition_point(|s| s.end < x || (s.end == x && s.end == 0.0 && s.start < 0.0));
         (k < self.segments.len() && x >= self.segments[k].start).then_some(k)
     }
 
@@ -541,5 +568,36 @@ mod tests {
         let (y, dy) = t.eval(2.0);
         assert!((y - 0.02).abs() < 1e-15 && (dy - 0.01).abs() < 1e-15);
         assert!(Table::from_csv("0,0\n0,1\n").is_err());
+    }
+}
+
+#[cfg(test)]
+mod fast_path {
+    use super::*;
+    use crate::bridge::{Damping, Span};
+
+    #[test]
+    fn eval_on_span_equals_eval() {
+        let s = |l| Span {
+            length_m: l,
+            mass_per_length: 1.0e4,
+            flexural_rigidity: 1.0e10,
+            modes: 3,
+            damping: Damping::Ratio(0.0),
+        };
+        let v = Viaduct::new(&[s(12.0), s(9.0), s(15.0)], 6.0, 4.0).unwrap();
+        let r = Roughness::new(IsoClass::C, 11);
+        let p = RoadProfile::new(&v, Hog::Sine(0.02), Some(&r)).unwrap();
+        for i in 0..360 {
+            let x = if i == 0 { 0.0 } else { i as f64 * 0.1 + 0.013 };
+            let (k, xl) = v.locate(x).unwrap();
+            let (sn, cs) = (PI * xl / v.spans[k].length()).sin_cos();
+            let a = p.eval(x);
+            let b = p.eval_on_span(x, k, xl, sn, cs);
+            assert!(
+                (a.0 - b.0).abs() < 1e-14 && (a.1 - b.1).abs() < 1e-12,
+                "x {x}: {a:?} {b:?}"
+            );
+        }
     }
 }
