@@ -63,14 +63,28 @@ impl FieldValue {
 /// A numeric value: a literal or the name of a parameter.
 #[derive(Clone)]
 pub enum Value {
-    Num { value: f64, span: Span },
+    /// A number; `start` is the span of its minus sign, if any, else of the literal.
+    Num {
+        value: f64,
+        start: Span,
+        span: Span,
+    },
     Param(Ident),
 }
 
 impl Value {
+    /// The last token's span.
     pub fn span(&self) -> Span {
         match self {
             Value::Num { span, .. } => *span,
+            Value::Param(i) => i.span(),
+        }
+    }
+
+    /// The first token's span.
+    pub fn start(&self) -> Span {
+        match self {
+            Value::Num { start, .. } => *start,
             Value::Param(i) => i.span(),
         }
     }
@@ -92,8 +106,6 @@ pub struct UnitDecl {
     pub fields: Vec<Field>,
     pub hitches: Vec<HitchDecl>,
     pub axles: Vec<AxleDecl>,
-    /// The braces, for "missing field" errors.
-    pub brace_span: Span,
 }
 
 /// `on front.hitch at x`
@@ -115,7 +127,6 @@ pub struct AxleDecl {
     pub at: Value,
     pub role: Option<Ident>,
     pub fields: Vec<Field>,
-    pub span: Span,
 }
 
 /// Doc comments of a list of attributes, one string per line, leading space removed.
@@ -163,14 +174,10 @@ impl Parse for Value {
                 ));
             }
             let v: f64 = l.base10_parse()?;
-            let span = if neg {
-                start.join(l.span()).unwrap_or(l.span())
-            } else {
-                l.span()
-            };
             Ok(Value::Num {
                 value: if neg { -v } else { v },
-                span,
+                start: if neg { start } else { l.span() },
+                span: l.span(),
             })
         } else if la.peek(syn::LitInt) {
             let l: syn::LitInt = input.parse()?;
@@ -181,14 +188,10 @@ impl Parse for Value {
                 ));
             }
             let v: f64 = l.base10_parse()?;
-            let span = if neg {
-                start.join(l.span()).unwrap_or(l.span())
-            } else {
-                l.span()
-            };
             Ok(Value::Num {
                 value: if neg { -v } else { v },
-                span,
+                start: if neg { start } else { l.span() },
+                span: l.span(),
             })
         } else if !neg && la.peek(Ident) {
             Ok(Value::Param(input.parse()?))
@@ -293,7 +296,7 @@ fn parse_unit(input: ParseStream, docs: Vec<String>) -> syn::Result<UnitDecl> {
         None
     };
     let body;
-    let brace = braced!(body in input);
+    braced!(body in input);
     let _ = docs;
     let mut unit = UnitDecl {
         ident,
@@ -301,7 +304,6 @@ fn parse_unit(input: ParseStream, docs: Vec<String>) -> syn::Result<UnitDecl> {
         fields: Vec::new(),
         hitches: Vec::new(),
         axles: Vec::new(),
-        brace_span: brace.span.join(),
     };
     while !body.is_empty() {
         let docs = inner_docs(&body)?;
@@ -314,7 +316,7 @@ fn parse_unit(input: ParseStream, docs: Vec<String>) -> syn::Result<UnitDecl> {
             unit.hitches.push(HitchDecl { ident, at });
             separator(&body, false)?;
         } else if body.peek(kw::axle) && body.peek2(Ident) {
-            let start = body.parse::<kw::axle>()?.span;
+            body.parse::<kw::axle>()?;
             let ident: Ident = body.parse()?;
             body.parse::<kw::at>()?;
             let at: Value = body.parse()?;
@@ -338,7 +340,6 @@ fn parse_unit(input: ParseStream, docs: Vec<String>) -> syn::Result<UnitDecl> {
             }
             let _ = docs;
             unit.axles.push(AxleDecl {
-                span: start.join(ident.span()).unwrap_or(start),
                 ident,
                 at,
                 role,

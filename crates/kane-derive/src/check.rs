@@ -112,7 +112,7 @@ impl Lower<'_> {
                 Value::Num { .. } => format!(", got {x}"),
             };
             self.cx
-                .error(v.span(), format!("{what} must be {must}{via}"));
+                .error_range(v.start(), v.span(), format!("{what} must be {must}{via}"));
             return None;
         }
         Some(mv)
@@ -164,7 +164,7 @@ pub fn check(input: &Input) -> Result<Checked, Ctxt> {
                     continue;
                 }
                 match &p.value {
-                    Value::Num { value, span } => {
+                    Value::Num { value, span, .. } => {
                         if !value.is_finite() {
                             l.cx.error(*span, "a parameter's default must be finite");
                         }
@@ -259,7 +259,7 @@ pub fn check(input: &Input) -> Result<Checked, Ctxt> {
         if let Some((k, _)) = names.get(&n) {
             cx.error(
                 id.span(),
-                format!("duplicate name `{n}`: already used by a {k}"),
+                format!("duplicate name `{n}`: already used by {k}"),
             );
             false
         } else {
@@ -268,16 +268,16 @@ pub fn check(input: &Input) -> Result<Checked, Ctxt> {
         }
     };
     for u in &units {
-        claim(&mut l.cx, &u.ident, "unit");
+        claim(&mut l.cx, &u.ident, "a unit");
     }
     for u in &units {
         for h in &u.hitches {
-            claim(&mut l.cx, &h.ident, "hitch");
+            claim(&mut l.cx, &h.ident, "a hitch");
         }
     }
     for u in &units {
         for a in &u.axles {
-            claim(&mut l.cx, &a.ident, "axle");
+            claim(&mut l.cx, &a.ident, "an axle");
         }
     }
     let spans: BTreeMap<String, Span> = names
@@ -300,7 +300,7 @@ pub fn check(input: &Input) -> Result<Checked, Ctxt> {
         let mass = match f.get("mass") {
             Some(f) => l.field_value(f, &format!("the mass of {what}"), Rule::Positive),
             None => {
-                l.cx.error(u.brace_span, format!("missing field `mass` in {what}"));
+                l.cx.error(u.ident.span(), format!("missing field `mass` in {what}"));
                 None
             }
         };
@@ -309,7 +309,7 @@ pub fn check(input: &Input) -> Result<Checked, Ctxt> {
             .map(|f| l.field_value(f, &format!("the pitch inertia of {what}"), Rule::Positive));
         if u.on.is_some() && inertia.is_none() {
             l.cx.error(
-                u.brace_span,
+                u.ident.span(),
                 format!(
                     "missing field `pitch_inertia` in {what}: a towed unit pitches about its hitch"
                 ),
@@ -331,6 +331,8 @@ pub fn check(input: &Input) -> Result<Checked, Ctxt> {
         }
     }
     let mut taken: BTreeMap<String, &Ident> = BTreeMap::new();
+    // A failed `on` clause leaves its hitch unclaimed; do not also call that hitch unused.
+    let mut bad_on = false;
     let mut parent: Vec<Option<usize>> = vec![None; units.len()];
     let mut rear_x: BTreeMap<String, (usize, MValue)> = BTreeMap::new();
     for (i, u) in units.iter().enumerate() {
@@ -344,6 +346,7 @@ pub fn check(input: &Input) -> Result<Checked, Ctxt> {
         let Some(fi) = unit_names.iter().position(|n| *n == front) else {
             let hint = did_you_mean(&front, unit_names.iter().map(String::as_str));
             l.cx.error(on.front.span(), format!("unknown unit `{front}`{hint}"));
+            bad_on = true;
             continue;
         };
         let hitch = on.hitch.to_string();
@@ -371,6 +374,7 @@ pub fn check(input: &Input) -> Result<Checked, Ctxt> {
                 }
             };
             l.cx.error(on.hitch.span(), msg);
+            bad_on = true;
             continue;
         }
         if fi == i {
@@ -391,39 +395,6 @@ pub fn check(input: &Input) -> Result<Checked, Ctxt> {
         parent[i] = Some(fi);
         if let Some(at) = at {
             rear_x.insert(hitch, (i, at));
-        }
-    }
-    let mut m_hitches = Vec::new();
-    for u in &units {
-        for h in &u.hitches {
-            let name = h.ident.to_string();
-            let fx = l.value(
-                &h.at,
-                &format!("the position of hitch `{name}`"),
-                Rule::Finite,
-            );
-            if !taken.contains_key(&name)
-                && hitch_owner
-                    .get(&name)
-                    .is_some_and(|&o| u.ident == unit_names[o])
-            {
-                l.cx.error(
-                    h.ident.span(),
-                    format!(
-                        "hitch `{name}` tows nothing: declare `unit NAME on {}.{name} at X {{ ... }}`, or remove it",
-                        u.ident
-                    ),
-                );
-            }
-            if let (Some(fx), Some((ri, rx))) = (fx, rear_x.get(&name)) {
-                m_hitches.push(Hitch {
-                    name,
-                    front: u.ident.to_string(),
-                    front_x: fx,
-                    rear: unit_names[*ri].clone(),
-                    rear_x: rx.clone(),
-                });
-            }
         }
     }
     // Cycles: following parents from any unit must reach a lead unit.
@@ -447,6 +418,41 @@ pub fn check(input: &Input) -> Result<Checked, Ctxt> {
                 on.front.span(),
                 format!("the hitches form a cycle through unit `{}`: every chain of `on` clauses must end at a lead unit", u.ident),
             );
+        }
+    }
+    let mut m_hitches = Vec::new();
+    for u in &units {
+        for h in &u.hitches {
+            let name = h.ident.to_string();
+            let fx = l.value(
+                &h.at,
+                &format!("the position of hitch `{name}`"),
+                Rule::Finite,
+            );
+            if !bad_on
+                && !in_cycle.contains(&true)
+                && !taken.contains_key(&name)
+                && hitch_owner
+                    .get(&name)
+                    .is_some_and(|&o| u.ident == unit_names[o])
+            {
+                l.cx.error(
+                    h.ident.span(),
+                    format!(
+                        "hitch `{name}` tows nothing: declare `unit NAME on {}.{name} at X {{ ... }}`, or remove it",
+                        u.ident
+                    ),
+                );
+            }
+            if let (Some(fx), Some((ri, rx))) = (fx, rear_x.get(&name)) {
+                m_hitches.push(Hitch {
+                    name,
+                    front: u.ident.to_string(),
+                    front_x: fx,
+                    rear: unit_names[*ri].clone(),
+                    rear_x: rx.clone(),
+                });
+            }
         }
     }
     let leads: Vec<usize> = (0..units.len())
@@ -477,7 +483,7 @@ pub fn check(input: &Input) -> Result<Checked, Ctxt> {
             for a in &u.axles {
                 if !a.fields.iter().any(|f| f.key == "load_kg") {
                     l.cx.error(
-                        a.span,
+                        a.ident.span(),
                         format!("missing field `load_kg` in axle `{}`: `static_loads: given` needs every axle's load", a.ident),
                     );
                 }
@@ -511,6 +517,11 @@ pub fn check(input: &Input) -> Result<Checked, Ctxt> {
             if supports < need {
                 let msg = if supports == 0 {
                     format!("nothing supports unit `{}`: give it an axle", u.ident)
+                } else if parent[i].is_some() {
+                    format!(
+                        "unit `{}` hangs on its hitch alone and pitches freely about it: give it an axle",
+                        u.ident
+                    )
                 } else {
                     format!(
                         "unit `{}` rests on one support and pitches freely about it: give it another axle (or drop `pitch_inertia` to lock its pitch)",
@@ -519,6 +530,17 @@ pub fn check(input: &Input) -> Result<Checked, Ctxt> {
                 };
                 l.cx.error(u.ident.span(), msg);
             }
+        }
+    }
+
+    // Every declared parameter must be used (it would silently not be a field otherwise).
+    let used: std::collections::BTreeSet<String> = mentioned(input);
+    for (name, span) in &l.param_spans {
+        if !used.contains(name) {
+            l.cx.error(
+                *span,
+                format!("parameter `{name}` is declared but never used"),
+            );
         }
     }
 
@@ -561,7 +583,7 @@ fn axle(
     let role = match &a.role {
         None => {
             l.cx.error(
-                a.span,
+                a.ident.span(),
                 format!("missing role of {what}: write `(steer)`, `(drive)` or `(trailer)` after its position"),
             );
             None
@@ -595,7 +617,7 @@ fn axle(
     let load = get("load_kg", "static load", Rule::Positive);
     if k_t.is_none() {
         l.cx.error(
-            a.span,
+            a.ident.span(),
             format!("missing field `k_t` (tyre stiffness, N/m) in {what}"),
         );
     }
@@ -638,6 +660,39 @@ fn axle(
         suspension,
         tyre,
     })
+}
+
+/// Every parameter name a value of the declaration refers to.
+fn mentioned(input: &Input) -> std::collections::BTreeSet<String> {
+    let mut out = std::collections::BTreeSet::new();
+    let mut value = |v: &Value| {
+        if let Value::Param(id) = v {
+            out.insert(id.to_string());
+        }
+    };
+    let field = |f: &Field, value: &mut dyn FnMut(&Value)| {
+        if let FieldValue::Value(v) = &f.value {
+            value(v);
+        }
+    };
+    for item in &input.items {
+        match item {
+            Item::Field(f) => field(f, &mut value),
+            Item::Params(_) => {}
+            Item::Unit(u) => {
+                if let Some(on) = &u.on {
+                    value(&on.at);
+                }
+                u.fields.iter().for_each(|f| field(f, &mut value));
+                u.hitches.iter().for_each(|h| value(&h.at));
+                for a in &u.axles {
+                    value(&a.at);
+                    a.fields.iter().for_each(|f| field(f, &mut value));
+                }
+            }
+        }
+    }
+    out
 }
 
 /// `BDouble` -> `b-double`, `SA6` -> `sa6`, `QuarterCar` -> `quarter-car`.

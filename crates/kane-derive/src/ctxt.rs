@@ -17,6 +17,16 @@ impl Ctxt {
         self.errors.push(syn::Error::new(span, msg));
     }
 
+    /// Record an error spanning from `start` to `end` (e.g. `-` and the number after it).
+    pub fn error_range(&mut self, start: Span, end: Span, msg: impl Display) {
+        use proc_macro2::{Ident, TokenStream, TokenTree};
+        let ts: TokenStream = [start, end]
+            .into_iter()
+            .map(|s| TokenTree::Ident(Ident::new("x", s)))
+            .collect();
+        self.errors.push(syn::Error::new_spanned(ts, msg));
+    }
+
     /// Has anything gone wrong so far?
     pub fn has_errors(&self) -> bool {
         !self.errors.is_empty()

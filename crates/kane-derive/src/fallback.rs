@@ -14,12 +14,56 @@ pub fn expand(input: Option<&Input>, errors: syn::Error) -> TokenStream {
     let ident = &input.ident;
     let params = format_ident!("{}Params", ident);
     let kc = quote!(::kane_core);
+    // The declared parameters keep their fields, so code reading them adds no errors.
+    let fields: Vec<&syn::Ident> = input
+        .items
+        .iter()
+        .filter_map(|i| match i {
+            crate::ast::Item::Params(list) => Some(list.iter().map(|p| &p.ident)),
+            _ => None,
+        })
+        .flatten()
+        .collect();
+    // Generic results: `let m: SMatrix<..> = V::mass(&p)` type-checks and warns of nothing.
+    let stubs = [
+        "mass",
+        "damping",
+        "stiffness",
+        "input_stiffness",
+        "input_damping",
+        "static_force",
+        "outputs",
+    ]
+    .map(|f| format_ident!("{}", f));
     quote! {
         #errors
         #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
         #vis struct #ident;
         #[derive(Clone, Debug, Default, PartialEq)]
-        #vis struct #params;
+        #vis struct #params {
+            #(pub #fields: f64,)*
+        }
+        #[allow(unused)]
+        impl #ident {
+            pub const NAME: &'static str = "";
+            pub const DOF: usize = 0;
+            pub const CONTACTS: usize = 0;
+            #(pub fn #stubs<T>(_: &#params) -> T { ::core::unreachable!() })*
+            pub fn default_linear() -> #kc::numeric::LinearVehicle { ::core::unreachable!() }
+            pub fn model() -> #kc::model::Vehicle { ::core::unreachable!() }
+            pub fn linear(_: &#params) -> ::core::result::Result<#kc::numeric::LinearVehicle, #kc::model::ModelError> {
+                ::core::unreachable!()
+            }
+            pub fn linear_with(
+                _: &#params,
+                _: #kc::model::StaticLoads,
+            ) -> ::core::result::Result<#kc::numeric::LinearVehicle, #kc::model::ModelError> {
+                ::core::unreachable!()
+            }
+            pub fn static_loads_n<T>(_: &#params, _: #kc::model::StaticLoads) -> ::core::result::Result<T, #kc::model::ModelError> {
+                ::core::unreachable!()
+            }
+        }
         impl #kc::numeric::VehicleModel for #ident {
             type Params = #params;
             const NAME: &'static str = "";

@@ -1,0 +1,37 @@
+//! A declaration that compiles, used as the UI tests' baseline: every mistake file in `ui/` is
+//! this vehicle with one thing wrong.
+
+use kane_core::numeric::VehicleModel;
+
+kane_derive::vehicle! {
+    /// A 4-axle semi-trailer truck.
+    pub Semi {
+        source: "illustrative",
+        unit tractor {
+            mass: 6000.0, pitch_inertia: 6000.0,
+            hitch fifth_wheel at -2.5,
+            axle steer at 1.5 (steer) { mass: 700.0, k_s: 4.0e5, k_t: 1.75e6 },
+            axle drive at -1.7 (drive) { mass: 1100.0, k_s: 1.0e6, k_t: 3.5e6 },
+        }
+        unit trailer on tractor.fifth_wheel at 5.0 {
+            mass: 20000.0, pitch_inertia: 30000.0,
+            axle trailer_1 at -3.0 (trailer) { mass: 750.0, k_s: 1.0e6, k_t: 3.5e6 },
+        }
+    }
+}
+
+#[test]
+fn the_baseline_compiles_and_is_consistent() {
+    assert_eq!(Semi::NAME, "semi");
+    assert_eq!(<Semi as VehicleModel>::DOF, 6);
+    let p = SemiParams::default();
+    let m = Semi::mass(&p);
+    // Total mass sits in the (bounce, bounce) entry: the sum of the declared masses.
+    assert_eq!(m[(0, 0)], 6000.0 + 20000.0);
+    // Equilibrium loads carry the whole weight (sum of all masses times g), to rounding.
+    let w = Semi::static_loads_n(&p, kane_core::StaticLoads::Equilibrium).unwrap();
+    let total = (6000.0 + 20000.0 + 700.0 + 1100.0 + 750.0) * 9.81;
+    assert!((w.iter().sum::<f64>() - total).abs() < 1e-9 * total);
+    // No axle loads were given, so the given choice is refused.
+    assert!(Semi::linear_with(&p, kane_core::StaticLoads::Given).is_err());
+}
