@@ -247,6 +247,13 @@ pub trait Stepper {
     fn state(&self) -> State<'_>;
     /// Time step, s.
     fn dt(&self) -> f64;
+    /// Stop integrating span `k` (no tyre on it, and the caller no longer needs its response):
+    /// its state is frozen and reported inactive. Returns false when the stepper cannot (the
+    /// dense reference integrates everything).
+    fn retire_span(&mut self, k: usize) -> bool {
+        let _ = k;
+        false
+    }
 }
 
 /// Newmark integration constants.
@@ -392,6 +399,8 @@ pub struct FastStepper<'s> {
     cs: Vec<f64>,
     /// Span whose phase `sn`, `cs` track (starts off the bridge: first step locates).
     tspan: Vec<usize>,
+    /// Spans no longer integrated (see [`Stepper::retire_span`]).
+    retired: Vec<bool>,
     r: Vec<f64>,
     rd: Vec<f64>,
     ut: Vec<f64>,
@@ -508,6 +517,7 @@ impl<'s> FastStepper<'s> {
             sn: vec![0.0; nt],
             cs: vec![0.0; nt],
             tspan: vec![OFF_BRIDGE; nt],
+            retired: vec![false; sys.viaduct.len()],
             r: vec![0.0; nt],
             rd: vec![0.0; nt],
             ut: vec![0.0; n],
@@ -530,6 +540,15 @@ impl<'s> FastStepper<'s> {
 impl Stepper for FastStepper<'_> {
     fn dt(&self) -> f64 {
         self.st.c.dt
+    }
+
+    fn retire_span(&mut self, k: usize) -> bool {
+        if self.st.cspan.contains(&k) {
+            return false;
+        }
+        self.st.active[k] = false;
+        self.retired[k] = true;
+        true
     }
 
     fn state(&self) -> State<'_> {
@@ -582,6 +601,7 @@ impl Stepper for FastStepper<'_> {
             let (r, slope) = if s == OFF_BRIDGE {
                 sys.profile.eval(x)
             } else {
+                debug_assert!(!self.retired[s], "a retired span was reached again");
                 self.st.active[s] = true;
                 let span = &sys.viaduct.spans[s];
                 let m = span.modes();

@@ -98,6 +98,23 @@ impl MidspanProbes {
         }
     }
 
+    /// Bounds on the future midspan moment, downward deflection and acceleration magnitude of
+    /// span `k` while it carries no load (see [`run`]).
+    pub fn free_bounds(&self, k: usize, state: &State<'_>) -> (f64, f64, f64) {
+        let p = &self.probes[k];
+        let o = self.offs[k];
+        let (mut mb, mut yb, mut ab) = (0.0, 0.0, 0.0);
+        for j in 0..p.phi.len() {
+            let (e, ed) = (state.u[o + j], state.v[o + j]);
+            let a = (e * e + ed * ed * p.inv_w2[j]).sqrt();
+            mb += p.mfac[j].abs() * a;
+            yb += p.phi[j].abs() * a;
+            ab += p.phi[j].abs() * a / p.inv_w2[j]
+                + p.phi[j].abs() * p.twozw[j] * a / p.inv_w2[j].sqrt();
+        }
+        (mb, yb, ab)
+    }
+
     /// Midspan response of span `k` in `state`.
     pub fn eval(&self, k: usize, state: &State<'_>) -> Midspan {
         let p = &self.probes[k];
@@ -395,7 +412,11 @@ pub fn run(
                 .collect(),
         }
     });
-    let mut record = |st: &State<'_>| {
+    let record = |st: &State<'_>,
+                  max_m: &mut [f64],
+                  max_y: &mut [f64],
+                  max_a: &mut [f64],
+                  hist: &mut Option<History>| {
         for k in 0..ns {
             let r = if st.span_active[k] {
                 probes.eval(k, st)
@@ -421,10 +442,51 @@ pub fn run(
             }
         }
     };
-    record(&stepper.state());
+    record(
+        &stepper.state(),
+        &mut max_m,
+        &mut max_y,
+        &mut max_a,
+        &mut hist,
+    );
+    // Without histories, a span the vehicle has left is retired once its free vibration can no
+    // longer raise any recorded peak: with no load on it, the modal energy
+    // (eta'^2 + w^2 eta^2)/2 does not grow (zeta >= 0), so |eta_j| <= A_j = sqrt(eta_j^2 +
+    // (eta_j'/w_j)^2) for ever after, the moment is bounded by sum |m_j| A_j, the deflection by
+    // sum |phi_j| A_j and the acceleration by sum |phi_j| w_j^2 (1 + 2 zeta_j) A_j.
+    let retire = !opts.history;
+    let rear = sys
+        .vehicle
+        .contacts
+        .iter()
+        .map(|c| c.offset_m)
+        .fold(0.0, f64::max);
+    let mut retired = vec![false; ns];
+    let mut to_retire = Vec::with_capacity(ns);
     for _ in 0..steps {
         stepper.step()?;
-        record(&stepper.state());
+        let st = stepper.state();
+        record(&st, &mut max_m, &mut max_y, &mut max_a, &mut hist);
+        if retire && st.step % 16 == 0 {
+            let x_rear = sys.start_x + sys.speed * st.time - rear;
+            for k in 0..ns {
+                if retired[k] || !st.span_active[k] {
+                    continue;
+                }
+                let span = &sys.viaduct.spans[k];
+                if sys.viaduct.starts[k] + span.length() >= x_rear {
+                    continue;
+                }
+                let (mb, yb, ab) = probes.free_bounds(k, &st);
+                if mb < max_m[k] && yb < max_y[k] && ab < max_a[k] {
+                    retired[k] = true;
+                    to_retire.push(k);
+                }
+            }
+            for k in to_retire.drain(..) {
+                stepper.retire_span(k);
+            }
+        }
     }
     let _ = OFF_BRIDGE;
     // Equal consecutive spans have equal static peaks: compute once.

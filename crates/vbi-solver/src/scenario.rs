@@ -18,9 +18,9 @@ use crate::profile::{Hog, IsoClass, ProfileError, RoadProfile, Roughness, Table}
 use crate::response::{CrossingOptions, StaticMethod};
 use crate::viaduct::{Viaduct, ViaductError};
 
-/// Default bridge damping ratio (all modes). The paper does not state it; see
-/// `docs/validation.md` for the Table 3 search behind this choice.
-pub const DEFAULT_DAMPING_RATIO: f64 = 0.0;
+/// Default bridge damping ratio (all modes): 0.5 %. The paper does not state it; 0.5 % is the
+/// best match to its Table 3 (`docs/validation.md`).
+pub const DEFAULT_DAMPING_RATIO: f64 = 0.005;
 
 /// A crossing scenario. Every field has the default of `vbi run`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

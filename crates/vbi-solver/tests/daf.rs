@@ -157,3 +157,30 @@ fn vaf_of_identical_runs_is_one_and_first_span_matches_the_single_span() {
     assert!((vaf(&one, one.spans[0].daf) - 1.0).abs() < 1e-15);
     assert!(vaf(&three, one.spans[0].daf) >= 1.0);
 }
+
+#[test]
+fn retiring_free_spans_does_not_change_any_peak() {
+    // Without histories the driver stops integrating spans the vehicle has left once their
+    // free vibration provably cannot raise a peak; the peaks must equal those of the run that
+    // integrates every span to the end (histories on).
+    let sys = system(common::half_car(0.0), 4, 10, 0.0, 25.0, 0.07);
+    let a = cross(
+        &sys,
+        &CrossingOptions {
+            dt: Some(1e-3),
+            history: false,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let b = cross(
+        &sys,
+        &CrossingOptions {
+            dt: Some(1e-3),
+            history: true,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(a.spans, b.spans);
+}

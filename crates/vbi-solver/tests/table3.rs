@@ -85,18 +85,23 @@ fn rms(t: &[[f64; 3]; 16]) -> f64 {
     (s / 48.0).sqrt()
 }
 
-/// The best set found by `table3_search` (docs/validation.md).
+/// The best set found by `table3_search_fine` (docs/validation.md): 99 km/h, hog 44 mm,
+/// damping 0.5 %, Table 1 loads, dt 1 ms, exact recovery.
 const BEST: Set = Set {
-    speed_kmh: 100.0,
-    hog_mm: 70.0,
-    zeta: 0.0,
+    speed_kmh: 99.0,
+    hog_mm: 44.0,
+    zeta: 0.005,
     loads: StaticLoads::Given,
     dt: 1.0e-3,
     method: StaticMethod::Exact,
 };
 
-/// RMS residual measured at [`BEST`] (docs/validation.md), with margin for platform round-off.
-const BEST_RMS: f64 = 1.0;
+/// RMS residual over the 48 entries measured at [`BEST`] (0.0075), plus 5e-4 for round-off
+/// and platform differences (a change of the model of that size would show here).
+const BEST_RMS: f64 = 0.008;
+
+/// Largest single residual measured at [`BEST`] (0.0230, SA6 single span), plus 2e-3.
+const BEST_MAX: f64 = 0.025;
 
 #[test]
 fn table3_at_the_best_matching_assumptions() {
@@ -104,6 +109,17 @@ fn table3_at_the_best_matching_assumptions() {
     let r = rms(&t);
     eprintln!("Table 3 RMS residual at {BEST:?}: {r:.4}");
     assert!(r < BEST_RMS, "RMS {r}");
+    for (row, paper) in t.iter().zip(&TABLE3) {
+        for c in 0..3 {
+            assert!(
+                (row[c] - paper[c]).abs() < BEST_MAX,
+                "{}: {} vs {}",
+                VEHICLES[c],
+                row[c],
+                paper[c]
+            );
+        }
+    }
     // Structure the paper reports and the model must keep whatever the assumptions: span 1 of
     // the viaduct equals the single span (the vehicle is not yet on span 2 when span 1 peaks
     // for these speeds), and spans beyond the fourth agree with each other.
