@@ -467,7 +467,7 @@ pub fn run(
         stepper.step()?;
         let st = stepper.state();
         record(&st, &mut max_m, &mut max_y, &mut max_a, &mut hist);
-        if retire && st.step % 16 == 0 {
+        if retire && st.step.is_multiple_of(16) {
             let x_rear = sys.start_x + sys.speed * st.time - rear;
             for k in 0..ns {
                 if retired[k] || !st.span_active[k] {
