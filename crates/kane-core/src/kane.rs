@@ -574,7 +574,7 @@ impl Equations {
         // One first-order expansion of the forcing in every coordinate, speed, input and
         // input rate at the operating point (speeds and inputs zero).
         let mut vars: Vec<SymbolId> = self.q_ind.iter().chain(&self.q_dep).copied().collect();
-        let (nq, nd) = (vars.len(), self.q_dep.len());
+        let nq = vars.len();
         vars.extend(&self.u_ind);
         vars.extend(inputs);
         vars.extend(&rates);
@@ -614,7 +614,6 @@ impl Equations {
                 stiffness.set(i, j, s);
             }
         }
-        let _ = nd;
         Linearized {
             mass,
             damping,

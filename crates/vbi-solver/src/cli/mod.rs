@@ -3,6 +3,7 @@
 use clap::{Parser, Subcommand};
 
 mod run;
+mod bench;
 mod vehicle;
 
 /// Vehicle-bridge interaction by Kane's method.
@@ -18,6 +19,9 @@ enum Command {
     /// Inspect vehicle models: list, matrices, frequencies.
     #[command(subcommand)]
     Vehicle(vehicle::VehicleCommand),
+    /// Benchmarks: `vbi bench derive`.
+    #[command(subcommand)]
+    Bench(bench::BenchCommand),
     /// Drive a vehicle over a viaduct: DAF per span and VAF.
     Run(Box<run::RunArgs>),
 }
@@ -79,6 +83,7 @@ fn model_error(e: kane_core::ModelError) -> CliError {
 pub fn run(cli: Cli) -> Result<(), CliError> {
     match cli.command {
         Command::Vehicle(cmd) => vehicle::run(cmd),
+        Command::Bench(cmd) => bench::run(cmd),
         Command::Run(args) => run::run(*args),
     }
 }
