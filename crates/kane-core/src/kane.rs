@@ -625,3 +625,55 @@ impl Equations {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mech::Vector;
+
+    /// A particle at the tip of a rod of length `l` turning about `O`, described redundantly by
+    /// its angle `th` and its height `y` with the configuration constraint `y - l sin th = 0`.
+    /// By hand (energy): `m l^2 th'' = -m g l cos th`, with no velocity terms.
+    #[test]
+    fn redundant_pendulum_with_automatic_dependent_coordinate() {
+        let mut a = Arena::new();
+        let mut s = System::new(&a);
+        let (th, _) = a.coordinate("th");
+        let (y, _) = a.coordinate("y");
+        let (l, m, g) = (a.parameter("l"), a.parameter("m"), a.parameter("g"));
+        let (the, ye) = (a.sym(th), a.sym(y));
+        let c = a.cos(the);
+        let x = a.mul(l, c);
+        let zero = a.zero();
+        let p = s.locate("P", System::O, Vector::new(System::N, [x, ye, zero]));
+        s.add_particle("P", p, m);
+        let mg = a.mul(m, g);
+        let down = a.neg(mg);
+        s.add_force(p, Vector::new(System::N, [zero, down, zero]));
+        let sin = a.sin(the);
+        let ls = a.mul(l, sin);
+        let f = a.sub(ye, ls);
+        let km = KanesMethod::with_automatic_dependents(&mut a, &[th, y], vec![f]).unwrap();
+        // y has the constant pivot 1, th the symbolic -l: y is chosen.
+        assert_eq!(km.q_dep, vec![y]);
+        assert_eq!(km.q_ind, vec![th]);
+        let eqs = km.kanes_equations(&mut a, &mut s).unwrap();
+        let val = |sy: SymbolId| match a.symbol_info(sy).name.as_str() {
+            "th" => 0.3,
+            "th'" => 0.7,
+            "y" => 2.0 * 0.3f64.sin(),
+            "l" => 2.0,
+            "m" => 1.5,
+            "g" => 9.81,
+            other => panic!("unexpected {other}"),
+        };
+        let mass = a.eval(eqs.mass_matrix.get(0, 0), &val);
+        let forcing = a.eval(eqs.forcing[0], &val);
+        approx::assert_relative_eq!(mass, 1.5 * 4.0, max_relative = 1e-12);
+        approx::assert_relative_eq!(
+            forcing,
+            -1.5 * 9.81 * 2.0 * 0.3f64.cos(),
+            max_relative = 1e-12
+        );
+    }
+}
