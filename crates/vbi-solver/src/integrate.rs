@@ -139,9 +139,15 @@ pub fn governing_frequency(sys: &CoupledSystem) -> f64 {
     sys.vehicle_max_frequency().max(fb).max(fr)
 }
 
-/// Default time step, s: `0.05 / f_c` (20 steps per period of the governing frequency).
+/// Upper bound of the default time step, s: keeps the sampling error of the peak (the vehicle
+/// moves `v dt` between samples) below about 3e-4 in DAF at highway speeds
+/// (docs/validation.md).
+pub const DEFAULT_DT_MAX: f64 = 1.0e-3;
+
+/// Default time step, s: `min(0.05 / f_c, 1 ms)` (at least 20 steps per period of the governing
+/// frequency, see [`governing_frequency`]).
 pub fn default_dt(sys: &CoupledSystem) -> f64 {
-    DEFAULT_DT_FRACTION / governing_frequency(sys)
+    (DEFAULT_DT_FRACTION / governing_frequency(sys)).min(DEFAULT_DT_MAX)
 }
 
 /// Check `dt` and the Newmark parameters: `dt` positive, at most `0.25 / f_c` (at least 4 steps
@@ -371,7 +377,7 @@ pub struct FastStepper<'s> {
     /// Per mode over all spans: `1/D_j`, `2 zeta_j omega_j`.
     dinv: Vec<f64>,
     cb: Vec<f64>,
-    /// `K0^-1 (a0 M + a1 C)` and `K0^-1 C`, row-major `nv x nv`.
+    /// `K0^-1 (a0 M + a1 C)` and `K0^-1 C`, column-major `nv x nv`.
     qa: Vec<f64>,
     qc: Vec<f64>,
     /// `Y = K0^-1 G` stored per tyre: `y[i*nv..]` is column `i`.
@@ -478,8 +484,8 @@ impl<'s> FastStepper<'s> {
             offs,
             dinv,
             cb,
-            qa: rowmajor(&qa),
-            qc: rowmajor(&qc),
+            qa: rowmajor(&qa.transpose()),
+            qc: rowmajor(&qc.transpose()),
             y: rowmajor(&ym.transpose()),
             g: rowmajor(&gm.transpose()),
             p0: rowmajor(&p0),
@@ -692,16 +698,18 @@ impl Stepper for FastStepper<'_> {
         }
 
         // 4. Vehicle without tyres: q_free = K0^-1 f_v = QA u~ - QC v~ + Y d.
-        for a in 0..nv {
-            let (ra, rc) = (
-                &self.qa[a * nv..(a + 1) * nv],
-                &self.qc[a * nv..(a + 1) * nv],
+        // Column-oriented (axpy) so the compiler vectorizes; `qa`, `qc` are stored transposed.
+        let qf = &mut self.qf[..nv];
+        qf.fill(0.0);
+        for b in 0..nv {
+            let (ca, cc) = (
+                &self.qa[b * nv..(b + 1) * nv],
+                &self.qc[b * nv..(b + 1) * nv],
             );
-            let mut acc = 0.0;
-            for b in 0..nv {
-                acc += ra[b] * self.ut[b] - rc[b] * self.vt[b];
+            let (ub, vb) = (self.ut[b], self.vt[b]);
+            for ((q, x), y) in qf.iter_mut().zip(ca).zip(cc) {
+                *q += x * ub - y * vb;
             }
-            self.qf[a] = acc;
         }
         for i in 0..nt {
             let yi = &self.y[i * nv..(i + 1) * nv];
@@ -857,14 +865,15 @@ fn cholesky_solve_in_place(a: &mut [f64], b: &mut [f64], n: usize) -> bool {
         if d.is_nan() || d <= 0.0 {
             return false;
         }
-        let d = d.sqrt();
-        a[j * n + j] = d;
+        // Keep the reciprocal of the pivot on the diagonal: one division per column.
+        let rd = 1.0 / d.sqrt();
+        a[j * n + j] = rd;
         for i in j + 1..n {
             let mut s = a[i * n + j];
             for k in 0..j {
                 s -= a[i * n + k] * a[j * n + k];
             }
-            a[i * n + j] = s / d;
+            a[i * n + j] = s * rd;
         }
     }
     for i in 0..n {
@@ -872,14 +881,14 @@ fn cholesky_solve_in_place(a: &mut [f64], b: &mut [f64], n: usize) -> bool {
         for k in 0..i {
             s -= a[i * n + k] * b[k];
         }
-        b[i] = s / a[i * n + i];
+        b[i] = s * a[i * n + i];
     }
     for i in (0..n).rev() {
         let mut s = b[i];
         for k in i + 1..n {
             s -= a[k * n + i] * b[k];
         }
-        b[i] = s / a[i * n + i];
+        b[i] = s * a[i * n + i];
     }
     true
 }

@@ -25,7 +25,10 @@ fn convergence_tables() {
             dt_s: Some(5.0e-4),
             ..Scenario::default()
         };
-        println!("{vehicle}: 3 spans of 28 m, 100 km/h, hog L/400, smooth, zeta 0, dt 0.5 ms");
+        println!(
+            "{vehicle}: 3 spans of 28 m, 100 km/h, hog L/400, smooth, zeta {}, dt 0.5 ms",
+            base.damping_ratio
+        );
         println!("modes | exact: DAF1 DAF2 M_static_kNm | modal: DAF1 DAF2 M_static_kNm");
         for modes in [1, 2, 3, 5, 10, 20, 40] {
             let e = daf(&Scenario {
