@@ -40,6 +40,39 @@
 //!
 //! Every number may be a literal or the name of a declared parameter.
 //!
+//! # Example
+//!
+//! ```
+//! use kane_derive::vehicle;
+//!
+//! vehicle! {
+//!     /// A quarter car: body on a suspension, wheel on a tyre.
+//!     pub QuarterCar {
+//!         source: "illustrative",
+//!         params {
+//!             /// Suspension stiffness, N/m.
+//!             k_s: 15825.0,
+//!         }
+//!         unit body {
+//!             mass: 250.0,
+//!             axle wheel at 0.0 (drive) { mass: 37.5, k_s: k_s, c_s: 1500.0, k_t: 163250.0 },
+//!         }
+//!     }
+//! }
+//!
+//! let p = QuarterCarParams::default();
+//! assert_eq!(QuarterCar::DOF, 2);
+//! assert_eq!(QuarterCar::DOF_NAMES, ["body.z", "wheel.z"]);
+//! let k = QuarterCar::stiffness(&p); // nalgebra::SMatrix<f64, 2, 2>
+//! assert_eq!(k[(0, 0)], 15825.0);
+//! assert_eq!(k[(1, 1)], 15825.0 + 163250.0);
+//! let stiffer = QuarterCarParams { k_s: 20000.0, ..p };
+//! assert_eq!(QuarterCar::stiffness(&stiffer)[(0, 1)], -20000.0);
+//! // The whole weight rests on the tyre.
+//! let w = QuarterCar::static_loads_n(&p, kane_core::StaticLoads::Equilibrium).unwrap();
+//! assert!((w[0] - (250.0 + 37.5) * 9.81).abs() < 1e-9);
+//! ```
+//!
 //! # Generated items
 //!
 //! For `pub Name`: `pub struct Name;` and `pub struct NameParams` (one `f64` field per
@@ -65,13 +98,26 @@ use proc_macro::TokenStream;
 
 /// Declare a vehicle; see the [crate documentation](crate) for the grammar and what is
 /// generated.
+///
+/// With the environment variable `KANE_DERIVE_TIMINGS` set at build time, each expansion
+/// prints how long it took to stderr (see `docs/performance.md`).
 #[proc_macro]
 pub fn vehicle(input: TokenStream) -> TokenStream {
+    let start = std::time::Instant::now();
     let input = match syn::parse::<ast::Input>(input) {
         Ok(i) => i,
         Err(e) => return fallback::expand(None, e).into(),
     };
     let result = check::check(&input).and_then(|c| expand::expand(&input, c));
+    if std::env::var_os("KANE_DERIVE_TIMINGS").is_some() {
+        let size = result.as_ref().map_or(0, |t| t.to_string().len());
+        eprintln!(
+            "kane-derive: vehicle! {{ {} }} expanded in {:.1} ms ({} bytes of code)",
+            input.ident,
+            start.elapsed().as_secs_f64() * 1e3,
+            size
+        );
+    }
     match result {
         Ok(tokens) => tokens.into(),
         Err(cx) => {

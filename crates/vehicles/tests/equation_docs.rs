@@ -14,7 +14,7 @@ fn docs_vehicles_are_current() {
         let d = kane_core::derive(&v).unwrap();
         let doc = equations_document(&d, Format::Markdown);
         let path = format!("{dir}/{name}.md");
-        if std::env::var_os("KANE_BLESS").is_some() {
+        if std::env::var("KANE_BLESS").is_ok_and(|v| v == "1") {
             std::fs::create_dir_all(&dir).unwrap();
             std::fs::write(&path, &doc).unwrap();
         }

@@ -195,3 +195,20 @@ fn btrain_2_has_the_b_double_matrices() {
     assert_eq!(vehicles::by_name("b-train-5").unwrap().axles.len(), 3 + 15);
     assert_eq!(vehicles::btrain(5).linear().unwrap().dofs.len(), 5 + 4 * 5);
 }
+
+#[test]
+fn params_read_from_a_file_change_the_numbers() {
+    // A parameter file need list only what it changes; the rest keep the declared values.
+    let p: vehicles::BDoubleParams =
+        serde_json::from_str(r#"{ "k_s_trailer": 2000000.0, "tractor_mass": 6650.0 }"#).unwrap();
+    let mut expected = vehicles::BDoubleParams::default();
+    assert!(expected.set("k_s_trailer", 2.0e6));
+    assert!(expected.set("tractor.mass", 6650.0));
+    assert_eq!(p, expected);
+    assert_eq!(vehicles::BDouble::mass(&p)[(0, 0)], 6650.0 + 18397.0 + 27375.0);
+    // Unknown fields are refused rather than ignored.
+    assert!(serde_json::from_str::<vehicles::BDoubleParams>(r#"{ "k_s_trailr": 1.0 }"#).is_err());
+    // Written and read back unchanged.
+    let text = serde_json::to_string(&p).unwrap();
+    assert_eq!(serde_json::from_str::<vehicles::BDoubleParams>(&text).unwrap(), p);
+}

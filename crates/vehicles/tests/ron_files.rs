@@ -13,7 +13,7 @@ fn file<V: VehicleModel>(module: &str) {
         v.source,
         v.to_ron()
     );
-    if std::env::var_os("KANE_BLESS").is_some() {
+    if std::env::var("KANE_BLESS").is_ok_and(|v| v == "1") {
         std::fs::write(&path, &text).unwrap();
     }
     let on_disk = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
