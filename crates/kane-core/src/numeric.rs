@@ -414,6 +414,10 @@ pub trait VehicleModel {
     /// Parameter values in [`Derivation::parameters`](crate::lower::Derivation::parameters)
     /// order (the run-time tape's input order).
     fn parameter_values(p: &Self::Params) -> Vec<f64>;
+    /// Every numeric output in [`OutputLayout`](crate::lower::OutputLayout) order (`M`, `C`,
+    /// `K`, `K_w`, `C_w`, `f_0`, tyre positions, stiffnesses, dampings, given loads, `g`): the
+    /// same numbers as the run-time tape's outputs.
+    fn output_values(p: &Self::Params) -> Vec<f64>;
     /// The numeric linear vehicle with a chosen static-load source.
     fn linear_with(
         p: &Self::Params,

@@ -433,6 +433,9 @@ pub fn expand(input: &Input, checked: Checked) -> Result<TokenStream, Ctxt> {
             fn parameter_values(p: &#params_ident) -> ::std::vec::Vec<f64> {
                 p.values().to_vec()
             }
+            fn output_values(p: &#params_ident) -> ::std::vec::Vec<f64> {
+                #ident::outputs(p).to_vec()
+            }
             fn linear_with(
                 p: &#params_ident,
                 loads: #kc::model::StaticLoads,

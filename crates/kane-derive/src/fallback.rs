@@ -76,6 +76,9 @@ pub fn expand(input: Option<&Input>, errors: syn::Error) -> TokenStream {
             fn parameter_values(_: &#params) -> ::std::vec::Vec<f64> {
                 ::core::unreachable!()
             }
+            fn output_values(_: &#params) -> ::std::vec::Vec<f64> {
+                ::core::unreachable!()
+            }
             fn linear_with(
                 _: &#params,
                 _: #kc::model::StaticLoads,

@@ -70,6 +70,17 @@ where
         d.defaults(),
         "{registry_name}: parameter order"
     );
+    // Every output (M, C, K, K_w, C_w, f0, tyre data, g) against the run-time tape.
+    let ours = V::output_values(&p);
+    let theirs = d.tape.eval(&d.defaults());
+    assert_eq!(ours.len(), theirs.len());
+    let scale = theirs.iter().fold(1.0f64, |m, x| m.max(x.abs()));
+    for (i, (a, b)) in ours.iter().zip(&theirs).enumerate() {
+        assert!(
+            (a - b).abs() <= TOL * scale,
+            "{registry_name}: output {i}: {a} vs {b}"
+        );
+    }
     let mut choices = vec![StaticLoads::Equilibrium];
     if d.has_given_loads() {
         choices.push(StaticLoads::Given);
@@ -99,6 +110,78 @@ fn b_double() {
         &kw,
         "K_w",
     );
+}
+
+/// The fixed-size functions are the corresponding slices of the run-time outputs.
+macro_rules! fixed_size {
+    ($v:ty, $p:ty, $name:literal) => {{
+        let d = kane_core::derive(&vehicles::by_name($name).unwrap()).unwrap();
+        let out = d.tape.eval(&d.defaults());
+        let (n, nc) = (d.dofs.len(), d.contacts.len());
+        let p = <$p>::default();
+        let row_major = |m: &[f64]| m.to_vec();
+        let flat = |rows: usize, cols: usize, it: &mut dyn Iterator<Item = f64>| {
+            // nalgebra iterates column-major; transpose to row-major.
+            let cm: Vec<f64> = it.collect();
+            (0..rows * cols)
+                .map(|k| cm[(k % cols) * rows + k / cols])
+                .collect::<Vec<f64>>()
+        };
+        let parts: [(usize, usize, Vec<f64>); 6] = [
+            (n, n, flat(n, n, &mut <$v>::mass(&p).iter().copied())),
+            (n, n, flat(n, n, &mut <$v>::damping(&p).iter().copied())),
+            (n, n, flat(n, n, &mut <$v>::stiffness(&p).iter().copied())),
+            (
+                n,
+                nc,
+                flat(n, nc, &mut <$v>::input_stiffness(&p).iter().copied()),
+            ),
+            (
+                n,
+                nc,
+                flat(n, nc, &mut <$v>::input_damping(&p).iter().copied()),
+            ),
+            (
+                n,
+                1,
+                flat(n, 1, &mut <$v>::static_force(&p).iter().copied()),
+            ),
+        ];
+        let mut at = 0;
+        for (k, (r, c, got)) in parts.into_iter().enumerate() {
+            let want = row_major(&out[at..at + r * c]);
+            at += r * c;
+            let scale = want.iter().fold(1.0f64, |m, x| m.max(x.abs()));
+            for (a, b) in got.iter().zip(&want) {
+                assert!(
+                    (a - b).abs() <= TOL * scale,
+                    "{}: part {k}: {a} vs {b}",
+                    $name
+                );
+            }
+        }
+    }};
+}
+
+#[test]
+fn fixed_size_matrices_for_every_vehicle() {
+    fixed_size!(vehicles::BDouble, vehicles::BDoubleParams, "b-double");
+    fixed_size!(vehicles::Sa6, vehicles::Sa6Params, "sa6");
+    fixed_size!(vehicles::Sa5, vehicles::Sa5Params, "sa5");
+    fixed_size!(
+        vehicles::SprungMass,
+        vehicles::SprungMassParams,
+        "sprung-mass"
+    );
+    fixed_size!(
+        vehicles::QuarterCar,
+        vehicles::QuarterCarParams,
+        "quarter-car"
+    );
+    fixed_size!(vehicles::Rigid2, vehicles::Rigid2Params, "rigid-2");
+    fixed_size!(vehicles::Rigid3, vehicles::Rigid3Params, "rigid-3");
+    fixed_size!(vehicles::ADouble, vehicles::ADoubleParams, "a-double");
+    fixed_size!(vehicles::BTriple, vehicles::BTripleParams, "b-triple");
 }
 
 #[test]
@@ -205,10 +288,16 @@ fn params_read_from_a_file_change_the_numbers() {
     assert!(expected.set("k_s_trailer", 2.0e6));
     assert!(expected.set("tractor.mass", 6650.0));
     assert_eq!(p, expected);
-    assert_eq!(vehicles::BDouble::mass(&p)[(0, 0)], 6650.0 + 18397.0 + 27375.0);
+    assert_eq!(
+        vehicles::BDouble::mass(&p)[(0, 0)],
+        6650.0 + 18397.0 + 27375.0
+    );
     // Unknown fields are refused rather than ignored.
     assert!(serde_json::from_str::<vehicles::BDoubleParams>(r#"{ "k_s_trailr": 1.0 }"#).is_err());
     // Written and read back unchanged.
     let text = serde_json::to_string(&p).unwrap();
-    assert_eq!(serde_json::from_str::<vehicles::BDoubleParams>(&text).unwrap(), p);
+    assert_eq!(
+        serde_json::from_str::<vehicles::BDoubleParams>(&text).unwrap(),
+        p
+    );
 }
