@@ -26,10 +26,10 @@ pub struct RunArgs {
     #[arg(long)]
     spans: Option<usize>,
     /// Span length, m.
-    #[arg(long, value_name = "L")]
+    #[arg(long, value_name = "L", allow_negative_numbers = true)]
     span_length_m: Option<f64>,
     /// Speed, km/h.
-    #[arg(long, value_name = "V")]
+    #[arg(long, value_name = "V", allow_negative_numbers = true)]
     speed_kmh: Option<f64>,
     /// Upward camber at midspan, mm (default L/400).
     #[arg(long, value_name = "H", allow_negative_numbers = true)]
@@ -41,13 +41,13 @@ pub struct RunArgs {
     #[arg(long, value_name = "S")]
     seed: Option<u64>,
     /// Bridge damping ratio (every mode).
-    #[arg(long, value_name = "Z")]
+    #[arg(long, value_name = "Z", allow_negative_numbers = true)]
     damping_ratio: Option<f64>,
     /// Modes per span.
     #[arg(long, value_name = "N")]
     modes: Option<usize>,
-    /// Time step, s (default: 1/20 of the period of the governing frequency).
-    #[arg(long, value_name = "S")]
+    /// Time step, s (default: min(1/20 of the period of the governing frequency, 1 ms)).
+    #[arg(long, value_name = "S", allow_negative_numbers = true)]
     dt: Option<f64>,
     /// Static wheel loads: `given` (the model's axle loads, paper Table 1) or `equilibrium`.
     #[arg(long, value_name = "given|equilibrium")]
