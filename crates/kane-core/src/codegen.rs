@@ -1,6 +1,6 @@
 //! Code and documents from a [`Derivation`].
 //!
-//! - [`equations_document`] prints the symbolic `M`, `C`, `K` and the tyre-input matrices in
+//! - [`equations_document`] (and [`vehicle_equations`] from a description) prints the symbolic `M`, `C`, `K` and the tyre-input matrices in
 //!   the parameters, entry by entry, as the paper's Appendix A does (LaTeX or Markdown).
 //! - [`param_field`] is the Rust field name of a parameter, shared by the `vehicle!` macro's
 //!   generated `Params` struct and these documents.
@@ -353,6 +353,15 @@ pub fn equations_document(d: &Derivation, format: Format) -> String {
         let _ = writeln!(o, "\\end{{align*}}");
     }
     o
+}
+
+/// Derive a description and print its equations: what `vbi vehicle equations NAME|FILE.ron
+/// --format latex|markdown` prints.
+pub fn vehicle_equations(
+    vehicle: &crate::Vehicle,
+    format: Format,
+) -> Result<String, crate::ModelError> {
+    Ok(equations_document(&crate::derive(vehicle)?, format))
 }
 
 #[cfg(test)]

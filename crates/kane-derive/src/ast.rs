@@ -29,6 +29,50 @@ pub struct Input {
     pub items: Vec<Item>,
 }
 
+/// What the fallback needs when the body does not parse: visibility, name, and the names in
+/// a `params { ... }` block if one can be read.
+pub struct Header {
+    pub vis: Visibility,
+    pub ident: Ident,
+    pub params: Vec<Ident>,
+}
+
+impl Parse for Header {
+    /// Attributes, visibility and name; the rest is skipped (a best effort after a syntax
+    /// error, so that the stub type has the declared name and parameter fields).
+    fn parse(input: ParseStream) -> syn::Result<Header> {
+        input.call(Attribute::parse_outer)?;
+        let vis: Visibility = input.parse()?;
+        if input.peek(Token![struct]) {
+            input.parse::<Token![struct]>()?;
+        }
+        let ident: Ident = input.parse()?;
+        let mut params = Vec::new();
+        if input.peek(syn::token::Brace) {
+            let body;
+            braced!(body in input);
+            while !body.is_empty() {
+                if body.peek(kw::params) && body.peek2(syn::token::Brace) {
+                    body.parse::<kw::params>()?;
+                    let inner;
+                    braced!(inner in body);
+                    while !inner.is_empty() {
+                        if inner.peek(Ident) && inner.peek2(Token![:]) {
+                            params.push(inner.parse()?);
+                        } else {
+                            inner.parse::<proc_macro2::TokenTree>()?;
+                        }
+                    }
+                } else {
+                    body.parse::<proc_macro2::TokenTree>()?;
+                }
+            }
+        }
+        input.parse::<proc_macro2::TokenStream>()?;
+        Ok(Header { vis, ident, params })
+    }
+}
+
 /// A top-level item.
 pub enum Item {
     /// `key: value` (name, source, gravity, static_loads).

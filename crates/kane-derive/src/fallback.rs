@@ -4,26 +4,19 @@
 use proc_macro2::TokenStream;
 use quote::{format_ident, quote};
 
-use crate::ast::Input;
+use crate::ast::{Header, Input};
 
-/// The errors and a stub type named as declared.
-pub fn expand(input: Option<&Input>, errors: syn::Error) -> TokenStream {
+/// The errors and a stub type named as declared. `header` is what could be parsed of the
+/// declaration (nothing when even its name is unreadable).
+pub fn expand(header: Option<&Header>, errors: syn::Error) -> TokenStream {
     let errors = errors.into_compile_error();
-    let Some(input) = input else { return errors };
-    let vis = &input.vis;
-    let ident = &input.ident;
+    let Some(header) = header else { return errors };
+    let vis = &header.vis;
+    let ident = &header.ident;
     let params = format_ident!("{}Params", ident);
     let kc = quote!(::kane_core);
     // The declared parameters keep their fields, so code reading them adds no errors.
-    let fields: Vec<&syn::Ident> = input
-        .items
-        .iter()
-        .filter_map(|i| match i {
-            crate::ast::Item::Params(list) => Some(list.iter().map(|p| &p.ident)),
-            _ => None,
-        })
-        .flatten()
-        .collect();
+    let fields = &header.params;
     // Generic results: `let m: SMatrix<..> = V::mass(&p)` type-checks and warns of nothing.
     let stubs = [
         "mass",
@@ -89,5 +82,22 @@ pub fn expand(input: Option<&Input>, errors: syn::Error) -> TokenStream {
                 ::core::unreachable!()
             }
         }
+    }
+}
+
+/// The header of a parsed declaration.
+pub fn header_of(input: &Input) -> Header {
+    Header {
+        vis: input.vis.clone(),
+        ident: input.ident.clone(),
+        params: input
+            .items
+            .iter()
+            .filter_map(|i| match i {
+                crate::ast::Item::Params(list) => Some(list.iter().map(|p| p.ident.clone())),
+                _ => None,
+            })
+            .flatten()
+            .collect(),
     }
 }

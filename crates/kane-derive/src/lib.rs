@@ -104,9 +104,13 @@ use proc_macro::TokenStream;
 #[proc_macro]
 pub fn vehicle(input: TokenStream) -> TokenStream {
     let start = std::time::Instant::now();
+    let tokens = input.clone();
     let input = match syn::parse::<ast::Input>(input) {
         Ok(i) => i,
-        Err(e) => return fallback::expand(None, e).into(),
+        Err(e) => {
+            let header = syn::parse::<ast::Header>(tokens).ok();
+            return fallback::expand(header.as_ref(), e).into();
+        }
     };
     let result = check::check(&input).and_then(|c| expand::expand(&input, c));
     if std::env::var_os("KANE_DERIVE_TIMINGS").is_some() {
@@ -122,7 +126,7 @@ pub fn vehicle(input: TokenStream) -> TokenStream {
         Ok(tokens) => tokens.into(),
         Err(cx) => {
             let e = cx.check().expect_err("a failed check has errors");
-            fallback::expand(Some(&input), e).into()
+            fallback::expand(Some(&fallback::header_of(&input)), e).into()
         }
     }
 }

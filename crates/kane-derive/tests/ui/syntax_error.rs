@@ -1,7 +1,7 @@
 use kane_derive::vehicle;
 
 vehicle! {
-    /// A missing `at`.
+    /// A missing `at`; code using the vehicle adds no errors of its own.
     pub Semi {
         source: "illustrative",
         unit tractor {
@@ -17,4 +17,8 @@ vehicle! {
     }
 }
 
-fn main() {}
+fn main() {
+    let p = SemiParams::default();
+    let m: nalgebra::SMatrix<f64, 6, 6> = Semi::mass(&p);
+    println!("{m}");
+}
