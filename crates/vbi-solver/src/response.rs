@@ -19,9 +19,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::bridge::{deflection_influence, moment_influence};
 use crate::coupling::CoupledSystem;
-use crate::integrate::{
-    FastStepper, IntegrationError, Newmark, OFF_BRIDGE, State, Stepper, default_dt,
-};
+use crate::integrate::{FastStepper, IntegrationError, Newmark, State, Stepper, default_dt};
 
 /// How moments and deflections are recovered (numerator and denominator alike).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -37,13 +35,13 @@ pub enum StaticMethod {
 #[derive(Clone, Debug)]
 struct Probe {
     l: f64,
-    ei: f64,
     start: f64,
     phi: Vec<f64>,
     mfac: Vec<f64>,
     corr: Vec<f64>,
     twozw: Vec<f64>,
     inv_w2: Vec<f64>,
+    inv_48ei: f64,
 }
 
 /// Midspan response of one span at one instant.
@@ -62,7 +60,6 @@ pub struct Midspan {
 pub struct MidspanProbes {
     probes: Vec<Probe>,
     method: StaticMethod,
-    nv: usize,
     offs: Vec<usize>,
 }
 
@@ -78,7 +75,6 @@ impl MidspanProbes {
                 let x = s.length() / 2.0;
                 Probe {
                     l: s.length(),
-                    ei: s.span.flexural_rigidity,
                     start: sys.viaduct.starts[k],
                     phi: s.shapes(x),
                     mfac: s.moment_factors(x),
@@ -87,13 +83,13 @@ impl MidspanProbes {
                         .map(|j| 2.0 * s.zeta[j] * s.omega[j])
                         .collect(),
                     inv_w2: s.omega.iter().map(|w| 1.0 / (w * w)).collect(),
+                    inv_48ei: 1.0 / (48.0 * s.span.flexural_rigidity),
                 }
             })
             .collect();
         MidspanProbes {
             probes,
             method,
-            nv: sys.vehicle_dofs(),
             offs: (0..sys.viaduct.len()).map(|k| sys.span_offset(k)).collect(),
         }
     }
@@ -145,14 +141,16 @@ impl MidspanProbes {
                     if s == k {
                         let a = state.contact_x[i] - p.start;
                         let f = state.contact_forces[i];
-                        mo += f * moment_influence(p.l, p.l / 2.0, a);
-                        de -= f * deflection_influence(p.l, p.ei, p.l / 2.0, a);
+                        // Midspan influence lines (formulas.md) with b = min(a, L - a):
+                        // M = b/2, w = b (3 L^2 - 4 b^2) / (48 EI); no division per step.
+                        let b = a.min(p.l - a).max(0.0);
+                        mo += f * 0.5 * b;
+                        de -= f * b * (3.0 * p.l * p.l - 4.0 * b * b) * p.inv_48ei;
                     }
                 }
                 (mo, de)
             }
         };
-        let _ = self.nv;
         Midspan {
             moment,
             deflection,
@@ -488,7 +486,6 @@ pub fn run(
             }
         }
     }
-    let _ = OFF_BRIDGE;
     // Equal consecutive spans have equal static peaks: compute once.
     let mut statics: Vec<(f64, f64)> = Vec::with_capacity(ns);
     for k in 0..ns {
