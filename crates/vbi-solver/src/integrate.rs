@@ -400,6 +400,8 @@ pub struct FastStepper<'s> {
     phi: Vec<f64>,
     /// `psi_i = D^-1 phi_i` on the tyre's span.
     psi: Vec<f64>,
+    /// Accumulators of one row of `S`.
+    acc: Vec<f64>,
     /// `sin`, `cos` of each tyre's phase on its span.
     sn: Vec<f64>,
     cs: Vec<f64>,
@@ -520,6 +522,7 @@ impl<'s> FastStepper<'s> {
             maxm,
             phi: vec![0.0; nt * maxm],
             psi: vec![0.0; nt * maxm],
+            acc: vec![0.0; nt],
             sn: vec![0.0; nt],
             cs: vec![0.0; nt],
             tspan: vec![OFF_BRIDGE; nt],
@@ -731,18 +734,20 @@ impl Stepper for FastStepper<'_> {
                 for j in 0..m {
                     h += phi_i[j] * self.gb[o + j];
                 }
+                // Row i of S (lower triangle only: the Cholesky reads no more), with one
+                // independent accumulator per tyre k so the sums do not serialize; tyres on
+                // other spans are computed and discarded (branch-free inner loop).
+                let acc = &mut self.acc[..=i];
+                acc.fill(0.0);
+                for j in 0..m {
+                    let pij = phi_i[j];
+                    for (k, a) in acc.iter_mut().enumerate() {
+                        *a += pij * self.psi[k * maxm + j];
+                    }
+                }
                 for k in 0..=i {
-                    if self.st.cspan[k] != si {
-                        continue;
-                    }
-                    let psi_k = &self.psi[k * maxm..k * maxm + m];
-                    let mut sik = 0.0;
-                    for j in 0..m {
-                        sik += phi_i[j] * psi_k[j];
-                    }
-                    self.e[i * nt + k] += sik;
-                    if k != i {
-                        self.e[k * nt + i] += sik;
+                    if self.st.cspan[k] == si {
+                        self.e[i * nt + k] += self.acc[k];
                     }
                 }
             }
@@ -855,7 +860,7 @@ impl Stepper for FastStepper<'_> {
 }
 
 /// In-place Cholesky factorization and solve of a small SPD system (row-major `n x n`, only the
-/// lower triangle is read). Returns false when the matrix is not positive definite.
+/// lower triangle is read or written). Returns false when the matrix is not positive definite.
 fn cholesky_solve_in_place(a: &mut [f64], b: &mut [f64], n: usize) -> bool {
     for j in 0..n {
         let mut d = a[j * n + j];
