@@ -198,8 +198,7 @@ impl CoupledSystem {
             .unwrap_or(0.0)
     }
 
-    /// Shape vectors of every tyre at time `t` into an `n_tyres x total_modes` dense layout:
-    /// returns, per tyre, `(span, local x)` or `None` off the bridge.
+    /// Per tyre at time `t`: `(span index, local x in m)`, or `None` off the bridge.
     pub fn contact_spans(&self, t: f64) -> Vec<Option<(usize, f64)>> {
         (0..self.tyres())
             .map(|i| self.viaduct.locate(self.tyre_position(i, t)))
