@@ -115,3 +115,39 @@ fn empty_and_binary_input() {
     let e = err("\u{0}\u{1}\u{2}garbage");
     assert!(e.starts_with("line 1"), "{e}");
 }
+
+#[test]
+fn names_must_be_identifiers_and_not_shadow_gravity() {
+    let e = err(&one_unit(
+        r#"Unit(name: "body.z", mass: 100.0)"#,
+        &AXLE.replace("\"body\"", "\"body.z\""),
+    ));
+    assert!(
+        e.contains("unit name `body.z` must start with a letter"),
+        "{e}"
+    );
+    let src = one_unit(r#"Unit(name: "body", mass: "g")"#, AXLE)
+        .replace("units:", "parameters: {\"g\": 100.0}, units:");
+    let e = err(&src);
+    assert!(e.contains("parameter `g` would shadow gravity"), "{e}");
+}
+
+#[test]
+fn absurd_sizes_are_refused() {
+    let units: Vec<String> = (0..100)
+        .map(|i| format!(r#"Unit(name: "u{i}", mass: 1.0)"#))
+        .collect();
+    let e = err(&one_unit(&units.join(","), AXLE));
+    assert!(e.contains("at most 64 units"), "{e}");
+}
+
+#[test]
+fn unused_parameters_are_refused_as_the_macro_does() {
+    let src = one_unit(r#"Unit(name: "body", mass: 100.0)"#, AXLE)
+        .replace("units:", "parameters: {\"k_spare\": 1.0}, units:");
+    let e = err(&src);
+    assert!(
+        e.contains("parameter `k_spare` is declared but never used"),
+        "{e}"
+    );
+}

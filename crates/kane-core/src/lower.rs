@@ -75,7 +75,8 @@ pub struct Derivation {
     pub gravity: Expr,
     /// Static-load choice of the description.
     pub static_loads: StaticLoads,
-    /// The evaluation program for [`Derivation::outputs`], inputs in parameter order.
+    /// The evaluation program of the numeric outputs (in [`OutputLayout`] order), inputs in
+    /// parameter order.
     pub tape: Tape,
 }
 
@@ -391,6 +392,15 @@ pub fn derive(vehicle: &Vehicle) -> Result<Derivation, ModelError> {
     let down = down.scale(&mut a, minus_one);
     sys.add_gravity(&mut a, &down);
 
+    if let Some(unused) = vehicle
+        .parameters
+        .keys()
+        .find(|k| !p.by_name.contains_key(k.as_str()))
+    {
+        return Err(ModelError::Topology(format!(
+            "parameter `{unused}` is declared but never used (remove it, or refer to it by name)"
+        )));
+    }
     let kane = KanesMethod::new(q_ind, q_dep, constraints);
     let equations = kane
         .kanes_equations(&mut a, &mut sys)
@@ -513,7 +523,7 @@ impl Derivation {
 
 impl Vehicle {
     /// Derive and evaluate at the default parameter values (a shorthand for
-    /// [`derive`] + [`Derivation::linear_vehicle`]).
+    /// [`derive()`] + [`Derivation::linear_vehicle`]).
     #[cfg(feature = "numeric")]
     pub fn linear(&self) -> Result<crate::numeric::LinearVehicle, ModelError> {
         derive(self)?.linear_vehicle()

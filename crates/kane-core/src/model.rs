@@ -342,6 +342,45 @@ impl Vehicle {
             names.insert(name.to_string(), what);
             Ok(())
         };
+        if self.units.len() > MAX_UNITS || self.axles.len() > MAX_AXLES {
+            return Err(ModelError::Topology(format!(
+                "vehicle `{}` has {} units and {} axles; at most {MAX_UNITS} units and {MAX_AXLES} axles are supported (the derivation grows as the cube of the chain length)",
+                self.name,
+                self.units.len(),
+                self.axles.len()
+            )));
+        }
+        for (kind, names) in [
+            (
+                "unit",
+                self.units
+                    .iter()
+                    .map(|u| u.name.as_str())
+                    .collect::<Vec<_>>(),
+            ),
+            (
+                "hitch",
+                self.hitches.iter().map(|h| h.name.as_str()).collect(),
+            ),
+            ("axle", self.axles.iter().map(|a| a.name.as_str()).collect()),
+            (
+                "parameter",
+                self.parameters.keys().map(String::as_str).collect(),
+            ),
+        ] {
+            for name in names {
+                if !is_identifier(name) {
+                    return Err(ModelError::Topology(format!(
+                        "{kind} name `{name}` must start with a letter or `_` and contain only letters, digits, `_` and `-`"
+                    )));
+                }
+            }
+        }
+        if matches!(self.gravity, Value::Num(_)) && self.parameters.contains_key("g") {
+            return Err(ModelError::Topology(
+                "parameter `g` would shadow gravity: write `gravity: \"g\"` to make gravity that parameter, or rename it".into(),
+            ));
+        }
         for u in &self.units {
             claim(&u.name, format!("unit `{}`", u.name))?;
         }
@@ -515,6 +554,21 @@ impl Vehicle {
             parent_hitch: parent,
         })
     }
+}
+
+/// Most units a description may have.
+pub const MAX_UNITS: usize = 64;
+/// Most axles a description may have.
+pub const MAX_AXLES: usize = 256;
+
+/// Names are identifiers so that they never collide with the engine's dotted symbol names
+/// (`tractor.z`, `steer.k_s`).
+fn is_identifier(name: &str) -> bool {
+    let mut chars = name.chars();
+    chars
+        .next()
+        .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+        && chars.all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
 }
 
 /// The unit tree of a checked vehicle.

@@ -26,6 +26,15 @@ impl From<StaticLoadsArg> for StaticLoads {
     }
 }
 
+/// Formats of `vbi vehicle equations`.
+#[derive(Copy, Clone, Debug, PartialEq, Eq, ValueEnum)]
+pub enum EquationFormat {
+    /// A LaTeX fragment.
+    Latex,
+    /// Markdown with display math.
+    Markdown,
+}
+
 #[derive(Debug, Subcommand)]
 pub(crate) enum VehicleCommand {
     /// List the built-in vehicles.
@@ -45,6 +54,14 @@ pub(crate) enum VehicleCommand {
     Frequencies {
         /// A built-in name or a `.ron` file.
         vehicle: String,
+    },
+    /// Print the symbolic M, C, K and tyre-input matrices in the parameters (as Appendix A).
+    Equations {
+        /// A built-in name or a `.ron` file.
+        vehicle: String,
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = EquationFormat::Markdown)]
+        format: EquationFormat,
     },
     /// Check a vehicle description and report problems (exit 2 on any).
     Check {
@@ -67,7 +84,7 @@ pub(crate) fn run(cmd: VehicleCommand) -> Result<(), CliError> {
                 let lv = load_linear_vehicle(name, None)?;
                 writeln!(
                     out,
-                    "{:<10} {:>4} {:>6}  {}",
+                    "{:<14} {:>4} {:>6}  {}",
                     name,
                     lv.ndof(),
                     v.axles.len(),
@@ -117,6 +134,16 @@ pub(crate) fn run(cmd: VehicleCommand) -> Result<(), CliError> {
                     100.0 * s
                 )?;
             }
+        }
+        VehicleCommand::Equations { vehicle, format } => {
+            let v = load_vehicle(&vehicle)?;
+            let format = match format {
+                EquationFormat::Latex => kane_core::codegen::Format::Latex,
+                EquationFormat::Markdown => kane_core::codegen::Format::Markdown,
+            };
+            let doc = kane_core::codegen::vehicle_equations(&v, format)
+                .map_err(|e| CliError::Input(e.to_string()))?;
+            write!(out, "{doc}")?;
         }
         VehicleCommand::Check { vehicle } => {
             let v = load_vehicle(&vehicle)?;
