@@ -481,7 +481,6 @@ fn solve_dependent(
     q_all: &[SymbolId],
 ) -> Result<SymMatrix, KaneError> {
     let m = b.len();
-    let n = q_all.len();
     // Augmented [B_dep | -B_ind].
     let mut rows: Vec<Vec<Expr>> = b
         .iter()
@@ -534,7 +533,6 @@ fn solve_dependent(
             out.set(col, j, rows[r][m + j]);
         }
     }
-    let _ = n;
     Ok(out)
 }
 

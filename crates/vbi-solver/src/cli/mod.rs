@@ -2,8 +2,11 @@
 
 use clap::{Parser, Subcommand};
 
-mod run;
 mod bench;
+mod merge;
+mod reproduce;
+mod run;
+mod sweep;
 mod vehicle;
 
 /// Vehicle-bridge interaction by Kane's method.
@@ -24,6 +27,12 @@ enum Command {
     Bench(bench::BenchCommand),
     /// Drive a vehicle over a viaduct: DAF per span and VAF.
     Run(Box<run::RunArgs>),
+    /// A grid of crossings to a resumable CSV (parallel, shardable).
+    Sweep(Box<sweep::SweepArgs>),
+    /// Join sweep files (shards) into one.
+    Merge(merge::MergeArgs),
+    /// Reproduce the paper's table and figures: data, PNG/SVG plots and a report.
+    Reproduce(reproduce::ReproduceArgs),
 }
 
 /// Errors of the command line, each with its exit code.
@@ -85,5 +94,8 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Vehicle(cmd) => vehicle::run(cmd),
         Command::Bench(cmd) => bench::run(cmd),
         Command::Run(args) => run::run(*args),
+        Command::Sweep(args) => sweep::run(*args),
+        Command::Merge(args) => merge::run(args),
+        Command::Reproduce(args) => reproduce::run(args),
     }
 }
