@@ -9,3 +9,8 @@ pub mod profile;
 pub mod response;
 pub mod scenario;
 pub mod viaduct;
+pub mod batch;
+pub mod study;
+pub mod sweep;
+pub mod plot;
+pub mod reproduce;

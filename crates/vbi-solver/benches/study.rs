@@ -1,0 +1,38 @@
+//! Study throughput: a speed x hog group by superposition against direct crossings.
+//! `cargo bench -p vbi-solver --bench study`.
+
+use vbi_solver::batch::{Mode, run_group};
+use vbi_solver::scenario::Scenario;
+
+fn main() {
+    divan::main();
+}
+
+fn group(n_hog: usize) -> Vec<Scenario> {
+    (0..n_hog)
+        .map(|i| Scenario {
+            spans: 1,
+            speed_kmh: 100.0,
+            hog_mm: Some(i as f64 * 70.0 / (n_hog.max(2) - 1) as f64),
+            ..Scenario::default()
+        })
+        .collect()
+}
+
+fn vehicle() -> kane_core::numeric::LinearVehicle {
+    vbi_solver::cli::load_linear_vehicle("b-double", None).unwrap()
+}
+
+/// 8 hog values on a 28 m span at 100 km/h: superposition (2 crossings).
+#[divan::bench(sample_count = 10)]
+fn superposed_8_hogs(b: divan::Bencher) {
+    let (g, v) = (group(8), vehicle());
+    b.bench(|| run_group(&g, &v, Mode::Superpose).unwrap());
+}
+
+/// The same 8 cases run directly (8 crossings).
+#[divan::bench(sample_count = 10)]
+fn direct_8_hogs(b: divan::Bencher) {
+    let (g, v) = (group(8), vehicle());
+    b.bench(|| run_group(&g, &v, Mode::Direct).unwrap());
+}

@@ -1,0 +1,293 @@
+//! Figures: heatmaps and line charts in panels, written as PNG and SVG with plotters. Text uses
+//! the bundled DejaVu Sans (`assets/DejaVuSans.ttf`, licence in `assets/LICENSE-DejaVu.txt`),
+//! so no system font library is needed.
+
+use std::path::Path;
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+static FONT: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
+
+fn register() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT);
+    });
+}
+
+/// A heatmap: `z[iy * xs.len() + ix]` over the grid `xs` x `ys` (cell centres).
+#[derive(Clone, Debug)]
+pub struct Heatmap {
+    /// Panel title.
+    pub title: String,
+    /// x-axis label with unit.
+    pub x_label: String,
+    /// y-axis label with unit.
+    pub y_label: String,
+    /// Colour-bar label.
+    pub z_label: String,
+    /// Cell centres along x (increasing).
+    pub xs: Vec<f64>,
+    /// Cell centres along y (increasing).
+    pub ys: Vec<f64>,
+    /// Values, row-major by y.
+    pub z: Vec<f64>,
+}
+
+/// Line chart: named series of points.
+#[derive(Clone, Debug)]
+pub struct Lines {
+    /// Panel title.
+    pub title: String,
+    /// x-axis label with unit.
+    pub x_label: String,
+    /// y-axis label with unit.
+    pub y_label: String,
+    /// Series: name and points.
+    pub series: Vec<(String, Vec<(f64, f64)>)>,
+}
+
+/// One panel of a figure.
+#[derive(Clone, Debug)]
+pub enum Panel {
+    /// A heatmap.
+    Heatmap(Heatmap),
+    /// Lines.
+    Lines(Lines),
+}
+
+/// Viridis-like colour map at `t` in [0, 1].
+pub fn colormap(t: f64) -> RGBColor {
+    const C: [(f64, f64, f64); 6] = [
+        (68.0, 1.0, 84.0),
+        (65.0, 68.0, 135.0),
+        (42.0, 120.0, 142.0),
+        (34.0, 168.0, 132.0),
+        (122.0, 209.0, 81.0),
+        (253.0, 231.0, 37.0),
+    ];
+    let t = if t.is_finite() {
+        t.clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let x = t * (C.len() - 1) as f64;
+    let i = (x.floor() as usize).min(C.len() - 2);
+    let f = x - i as f64;
+    let l = |a: f64, b: f64| (a + f * (b - a)).round() as u8;
+    RGBColor(
+        l(C[i].0, C[i + 1].0),
+        l(C[i].1, C[i + 1].1),
+        l(C[i].2, C[i + 1].2),
+    )
+}
+
+const PALETTE: [RGBColor; 8] = [
+    RGBColor(31, 119, 180),
+    RGBColor(255, 127, 14),
+    RGBColor(44, 160, 44),
+    RGBColor(214, 39, 40),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(127, 127, 127),
+];
+
+fn edges(c: &[f64]) -> Vec<f64> {
+    let n = c.len();
+    if n == 1 {
+        return vec![c[0] - 0.5, c[0] + 0.5];
+    }
+    let mut e = Vec::with_capacity(n + 1);
+    e.push(c[0] - 0.5 * (c[1] - c[0]));
+    for i in 0..n - 1 {
+        e.push(0.5 * (c[i] + c[i + 1]));
+    }
+    e.push(c[n - 1] + 0.5 * (c[n - 1] - c[n - 2]));
+    e
+}
+
+type DrawResult<T> = Result<T, String>;
+
+fn err<E: std::fmt::Debug>(e: E) -> String {
+    format!("{e:?}")
+}
+
+fn heatmap<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, h: &Heatmap) -> DrawResult<()> {
+    let (zmin, zmax) =
+        h.z.iter()
+            .filter(|z| z.is_finite())
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &z| {
+                (a.min(z), b.max(z))
+            });
+    let (zmin, zmax) = if zmin < zmax {
+        (zmin, zmax)
+    } else {
+        (zmin - 0.5, zmin + 0.5)
+    };
+    let (w, _) = area.dim_in_pixel();
+    let (main, bar) = area.split_horizontally(w.saturating_sub(90));
+    let ex = edges(&h.xs);
+    let ey = edges(&h.ys);
+    let mut chart = ChartBuilder::on(&main)
+        .caption(&h.title, ("sans-serif", 18))
+        .margin(8)
+        .x_label_area_size(40)
+        .y_label_area_size(55)
+        .build_cartesian_2d(ex[0]..ex[ex.len() - 1], ey[0]..ey[ey.len() - 1])
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_desc(&h.x_label)
+        .y_desc(&h.y_label)
+        .label_style(("sans-serif", 13))
+        .axis_desc_style(("sans-serif", 14))
+        .draw()
+        .map_err(err)?;
+    let nx = h.xs.len();
+    chart
+        .draw_series((0..h.ys.len()).flat_map(|iy| {
+            let (ex, ey) = (&ex, &ey);
+            (0..nx).map(move |ix| {
+                let z = h.z[iy * nx + ix];
+                let c = colormap((z - zmin) / (zmax - zmin));
+                Rectangle::new([(ex[ix], ey[iy]), (ex[ix + 1], ey[iy + 1])], c.filled())
+            })
+        }))
+        .map_err(err)?;
+    // Colour bar.
+    let mut cb = ChartBuilder::on(&bar)
+        .margin_top(35)
+        .margin_bottom(48)
+        .margin_right(8)
+        .y_label_area_size(50)
+        .build_cartesian_2d(0.0..1.0, zmin..zmax)
+        .map_err(err)?;
+    cb.configure_mesh()
+        .disable_mesh()
+        .disable_x_axis()
+        .y_desc(&h.z_label)
+        .y_labels(6)
+        .label_style(("sans-serif", 12))
+        .axis_desc_style(("sans-serif", 13))
+        .draw()
+        .map_err(err)?;
+    let n = 100;
+    cb.draw_series((0..n).map(|i| {
+        let a = zmin + (zmax - zmin) * i as f64 / n as f64;
+        let b = zmin + (zmax - zmin) * (i + 1) as f64 / n as f64;
+        Rectangle::new(
+            [(0.0, a), (1.0, b)],
+            colormap(i as f64 / (n - 1) as f64).filled(),
+        )
+    }))
+    .map_err(err)?;
+    Ok(())
+}
+
+fn lines<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, l: &Lines) -> DrawResult<()> {
+    let pts = l
+        .series
+        .iter()
+        .flat_map(|s| s.1.iter())
+        .filter(|p| p.0.is_finite() && p.1.is_finite());
+    let (mut x0, mut x1, mut y0, mut y1) = (
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    );
+    for p in pts {
+        x0 = x0.min(p.0);
+        x1 = x1.max(p.0);
+        y0 = y0.min(p.1);
+        y1 = y1.max(p.1);
+    }
+    if x0.partial_cmp(&x1) != Some(std::cmp::Ordering::Less) {
+        (x0, x1) = (x0 - 1.0, x0 + 1.0);
+    }
+    if y0.partial_cmp(&y1) != Some(std::cmp::Ordering::Less) {
+        (y0, y1) = (y0 - 0.01, y0 + 0.01);
+    }
+    let pad = 0.05 * (y1 - y0);
+    let mut chart = ChartBuilder::on(area)
+        .caption(&l.title, ("sans-serif", 18))
+        .margin(8)
+        .x_label_area_size(40)
+        .y_label_area_size(55)
+        .build_cartesian_2d(x0..x1, (y0 - pad)..(y1 + pad))
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc(&l.x_label)
+        .y_desc(&l.y_label)
+        .label_style(("sans-serif", 13))
+        .axis_desc_style(("sans-serif", 14))
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()
+        .map_err(err)?;
+    for (i, (name, p)) in l.series.iter().enumerate() {
+        let c = PALETTE[i % PALETTE.len()];
+        chart
+            .draw_series(LineSeries::new(p.iter().copied(), c.stroke_width(2)))
+            .map_err(err)?
+            .label(name.as_str())
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2)));
+    }
+    if l.series.len() > 1 {
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .label_font(("sans-serif", 12))
+            .draw()
+            .map_err(err)?;
+    }
+    Ok(())
+}
+
+fn draw<DB: DrawingBackend>(
+    root: DrawingArea<DB, Shift>,
+    panels: &[Panel],
+    cols: usize,
+) -> DrawResult<()> {
+    root.fill(&WHITE).map_err(err)?;
+    let rows = panels.len().div_ceil(cols.max(1));
+    let areas = root.split_evenly((rows, cols.max(1)));
+    for (p, a) in panels.iter().zip(areas.iter()) {
+        match p {
+            Panel::Heatmap(h) => heatmap(a, h)?,
+            Panel::Lines(l) => lines(a, l)?,
+        }
+    }
+    root.present().map_err(err)?;
+    Ok(())
+}
+
+/// Write `panels` in a grid of `cols` columns as `stem.png` and `stem.svg`, each panel
+/// `panel_px` (width, height) pixels.
+pub fn save(
+    stem: &Path,
+    panels: &[Panel],
+    cols: usize,
+    panel_px: (u32, u32),
+) -> Result<(), String> {
+    register();
+    let rows = panels.len().div_ceil(cols.max(1)) as u32;
+    let size = (panel_px.0 * cols as u32, panel_px.1 * rows);
+    let png = stem.with_extension("png");
+    let svg = stem.with_extension("svg");
+    draw(
+        BitMapBackend::new(&png, size).into_drawing_area(),
+        panels,
+        cols,
+    )?;
+    draw(
+        SVGBackend::new(&svg, size).into_drawing_area(),
+        panels,
+        cols,
+    )?;
+    Ok(())
+}
