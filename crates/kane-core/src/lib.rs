@@ -4,6 +4,8 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod codegen;
+#[cfg(feature = "numeric")]
+pub mod export;
 pub mod kane;
 pub mod lower;
 pub mod mech;

@@ -1,0 +1,168 @@
+//! Export a [`LinearVehicle`] for other tools: NumPy `.npy` files and a MATLAB/Octave script.
+//!
+//! JSON (`LinearVehicle::to_json_value`, `docs/json.md`) is the exchange form for programs;
+//! these two are for people who load matrices into an interactive session:
+//!
+//! * **NumPy `.npy`** ([`write_npy`]): one little-endian `float64` C-order file per matrix,
+//!   `numpy.load("M.npy")` in Python/SciPy, `npyz`/`ndarray-npy` in Rust, `npy-matlab` in
+//!   MATLAB. Bit-exact.
+//! * **MATLAB/Octave `.m`** ([`matlab_script`]): a script that defines the matrices as
+//!   variables (`run vehicle.m` or `source vehicle.m`). Numbers are printed in the shortest
+//!   form that reads back to the same `f64`, so it is exact too.
+//!
+//! Both carry the same set, named as in the equation of motion
+//! `M q'' + C q' + K q = K_w w + C_w w'` (see [`crate::numeric`]):
+//!
+//! | name | shape | meaning |
+//! |---|---|---|
+//! | `M`, `C`, `K` | n x n | mass, damping, stiffness (tyres included) |
+//! | `G` | t x n | tyre coupling: row `i` is `g_i`, tyre-top displacement `G q` |
+//! | `Kw`, `Cw` | n x t | tyre-input matrices, column `i` is `k_i g_i`, `c_i g_i` |
+//! | `contacts` | t x 5 | per tyre: `dof` (0-based, -1 if none), `offset_m`, `k_t` N/m, `c_t` N s/m, `W` N |
+//!
+//! plus the DOF and axle names (`dofs.txt`, `axles.txt` beside the `.npy` files; cell arrays
+//! `dofs`, `axles` in the script).
+
+use std::fmt::Write as _;
+use std::io;
+use std::path::{Path, PathBuf};
+
+use nalgebra::DMatrix;
+use npyz::WriterBuilder;
+
+use crate::numeric::LinearVehicle;
+
+/// The tyre coupling matrix `G` (tyres x DOFs): row `i` is [`crate::numeric::Contact::coupling`].
+pub fn coupling_matrix(lv: &LinearVehicle) -> DMatrix<f64> {
+    let n = lv.ndof();
+    DMatrix::from_fn(lv.contacts.len(), n, |i, j| {
+        lv.contacts[i].coupling.get(j).copied().unwrap_or(0.0)
+    })
+}
+
+/// The contact table (tyres x 5): `dof` (-1 when the tyre sits under a body point),
+/// `offset_m`, `tyre_stiffness`, `tyre_damping`, `static_load_n`.
+pub fn contact_table(lv: &LinearVehicle) -> DMatrix<f64> {
+    DMatrix::from_fn(lv.contacts.len(), 5, |i, j| {
+        let c = &lv.contacts[i];
+        match j {
+            0 => c.dof.map_or(-1.0, |d| d as f64),
+            1 => c.offset_m,
+            2 => c.tyre_stiffness,
+            3 => c.tyre_damping,
+            _ => c.static_load_n,
+        }
+    })
+}
+
+/// Every exported matrix with its name, in file order.
+pub fn named_matrices(lv: &LinearVehicle) -> Vec<(&'static str, DMatrix<f64>)> {
+    let (kw, cw) = lv.input_matrices();
+    vec![
+        ("M", lv.mass.clone()),
+        ("C", lv.damping.clone()),
+        ("K", lv.stiffness.clone()),
+        ("G", coupling_matrix(lv)),
+        ("Kw", kw),
+        ("Cw", cw),
+        ("contacts", contact_table(lv)),
+    ]
+}
+
+/// Write one matrix as a 2-D little-endian `float64` C-order `.npy` stream.
+pub fn write_npy_matrix(w: impl io::Write, m: &DMatrix<f64>) -> io::Result<()> {
+    let mut writer = npyz::WriteOptions::<f64>::new()
+        .default_dtype()
+        .shape(&[m.nrows() as u64, m.ncols() as u64])
+        .writer(w)
+        .begin_nd()?;
+    for r in 0..m.nrows() {
+        for c in 0..m.ncols() {
+            writer.push(&m[(r, c)])?;
+        }
+    }
+    writer.finish()
+}
+
+/// Write `M.npy`, `C.npy`, `K.npy`, `G.npy`, `Kw.npy`, `Cw.npy`, `contacts.npy`, `dofs.txt`
+/// and `axles.txt` into `dir` (created if missing). Returns the paths written.
+pub fn write_npy(lv: &LinearVehicle, dir: &Path) -> io::Result<Vec<PathBuf>> {
+    std::fs::create_dir_all(dir)?;
+    let mut paths = Vec::new();
+    for (name, m) in named_matrices(lv) {
+        let p = dir.join(format!("{name}.npy"));
+        let f = io::BufWriter::new(std::fs::File::create(&p)?);
+        write_npy_matrix(f, &m)?;
+        paths.push(p);
+    }
+    for (file, names) in [
+        ("dofs.txt", lv.dofs.clone()),
+        (
+            "axles.txt",
+            lv.contacts.iter().map(|c| c.axle.clone()).collect(),
+        ),
+    ] {
+        let p = dir.join(file);
+        let mut text = names.join("\n");
+        text.push('\n');
+        std::fs::write(&p, text)?;
+        paths.push(p);
+    }
+    Ok(paths)
+}
+
+fn matlab_string(s: &str) -> String {
+    format!("'{}'", s.replace('\'', "''"))
+}
+
+/// A MATLAB/Octave script defining `name`, `dofs`, `axles` (cell arrays of char) and the
+/// matrices `M`, `C`, `K`, `G`, `Kw`, `Cw`, `contacts` (see the module docs). Numbers are
+/// written in the shortest exponent form that parses back to the same `f64`.
+pub fn matlab_script(lv: &LinearVehicle) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "% Linear vehicle model `{}` exported by kane-vbi (SI units, radians).",
+        lv.name.replace('\n', " ")
+    );
+    let _ = writeln!(
+        s,
+        "% M q'' + C q' + K q = Kw w + Cw w'; tyre-top displacement G q."
+    );
+    let _ = writeln!(
+        s,
+        "% contacts columns: dof (0-based, -1 none), offset_m, k_t N/m, c_t N s/m, W N."
+    );
+    let _ = writeln!(s, "name = {};", matlab_string(&lv.name));
+    for (var, names) in [
+        ("dofs", lv.dofs.clone()),
+        (
+            "axles",
+            lv.contacts.iter().map(|c| c.axle.clone()).collect(),
+        ),
+    ] {
+        let cells: Vec<String> = names.iter().map(|n| matlab_string(n)).collect();
+        let _ = writeln!(s, "{var} = {{{}}};", cells.join(", "));
+    }
+    for (name, m) in named_matrices(lv) {
+        if m.nrows() == 0 || m.ncols() == 0 {
+            let _ = writeln!(s, "{name} = zeros({}, {});", m.nrows(), m.ncols());
+            continue;
+        }
+        let _ = writeln!(s, "{name} = [");
+        for r in 0..m.nrows() {
+            let row: Vec<String> = (0..m.ncols()).map(|c| format!("{:e}", m[(r, c)])).collect();
+            let _ = writeln!(s, "  {};", row.join(" "));
+        }
+        let _ = writeln!(s, "];");
+    }
+    s
+}
+
+/// Write [`matlab_script`] to `dir/vehicle.m` (the directory is created if missing).
+pub fn write_matlab(lv: &LinearVehicle, dir: &Path) -> io::Result<PathBuf> {
+    std::fs::create_dir_all(dir)?;
+    let p = dir.join("vehicle.m");
+    std::fs::write(&p, matlab_script(lv))?;
+    Ok(p)
+}
