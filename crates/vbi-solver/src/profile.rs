@@ -198,11 +198,14 @@ impl Table {
     /// Read `x_m,elevation_m` rows (an optional header line, `#` comments) from CSV text.
     pub fn from_csv(text: &str) -> Result<Table, ProfileError> {
         let (mut xs, mut ys) = (Vec::new(), Vec::new());
+        // The header may follow comments and blank lines: it is the first other line.
+        let mut first = true;
         for (no, line) in text.lines().enumerate() {
             let line = line.trim();
             if line.is_empty() || line.starts_with('#') {
                 continue;
             }
+            let header_allowed = std::mem::replace(&mut first, false);
             let mut it = line.split(',').map(str::trim);
             let (a, b) = (it.next().unwrap_or(""), it.next().unwrap_or(""));
             match (a.parse::<f64>(), b.parse::<f64>()) {
@@ -210,7 +213,7 @@ impl Table {
                     xs.push(x);
                     ys.push(y);
                 }
-                _ if xs.is_empty() && no == 0 => continue, // header
+                _ if header_allowed => continue, // header
                 _ => {
                     return Err(ProfileError::Field {
                         field: "csv",

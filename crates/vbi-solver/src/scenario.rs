@@ -22,6 +22,10 @@ use crate::viaduct::{Viaduct, ViaductError};
 /// best match to its Table 3 (`docs/validation.md`).
 pub const DEFAULT_DAMPING_RATIO: f64 = 0.005;
 
+/// Largest number of spans a scenario may have (a larger count is a typo, and would exhaust
+/// memory before anything could report it).
+pub const MAX_SPANS: usize = 1000;
+
 /// A crossing scenario. Every field has the default of `vbi run`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -177,11 +181,23 @@ impl Scenario {
             if self.spans == 0 {
                 return Err(field("spans", "must be at least 1"));
             }
+            if self.spans > MAX_SPANS {
+                return Err(field(
+                    "spans",
+                    format!("{} is more than {MAX_SPANS}", self.spans),
+                ));
+            }
             positive("span_length_m", self.span_length_m)?;
         } else {
             let l = self.lengths();
             if l.is_empty() {
                 return Err(field("span_lengths_m", "must hold at least one span"));
+            }
+            if l.len() > MAX_SPANS {
+                return Err(field(
+                    "span_lengths_m",
+                    format!("{} spans is more than {MAX_SPANS}", l.len()),
+                ));
             }
             for v in l {
                 positive("span_lengths_m", v)?;
