@@ -35,6 +35,17 @@ pub enum EquationFormat {
     Markdown,
 }
 
+/// Formats of `vbi vehicle export`.
+#[derive(Copy, Clone, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ExportFormat {
+    /// NumPy `.npy` files, one per matrix, plus `dofs.txt` and `axles.txt`.
+    Npy,
+    /// A MATLAB/Octave script `vehicle.m`.
+    Matlab,
+    /// `vehicle.json` (the format of `docs/json.md`).
+    Json,
+}
+
 #[derive(Debug, Subcommand)]
 pub(crate) enum VehicleCommand {
     /// List the built-in vehicles.
@@ -62,6 +73,21 @@ pub(crate) enum VehicleCommand {
         /// Output format.
         #[arg(long, value_enum, default_value_t = EquationFormat::Markdown)]
         format: EquationFormat,
+    },
+    /// Write the linear model to files for other tools (NumPy, MATLAB/Octave, JSON); prints
+    /// the paths written.
+    Export {
+        /// A built-in name or a `.ron` file.
+        vehicle: String,
+        /// Output format.
+        #[arg(long, value_enum)]
+        format: ExportFormat,
+        /// Output directory (created if missing).
+        #[arg(long, value_name = "DIR")]
+        out: std::path::PathBuf,
+        /// Override the vehicle's static-load choice.
+        #[arg(long, value_enum)]
+        static_loads: Option<StaticLoadsArg>,
     },
     /// Check a vehicle description and report problems (exit 2 on any).
     Check {
@@ -145,6 +171,17 @@ pub(crate) fn run(cmd: VehicleCommand) -> Result<(), CliError> {
                 .map_err(|e| CliError::Input(e.to_string()))?;
             write!(out, "{doc}")?;
         }
+        VehicleCommand::Export {
+            vehicle,
+            format,
+            out: dir,
+            static_loads,
+        } => {
+            let lv = load_linear_vehicle(&vehicle, static_loads.map(Into::into))?;
+            for p in export_vehicle(&lv, format, &dir)? {
+                writeln!(out, "{}", p.display())?;
+            }
+        }
         VehicleCommand::Check { vehicle } => {
             let v = load_vehicle(&vehicle)?;
             let lv = load_linear_vehicle(&vehicle, None)?;
@@ -161,6 +198,30 @@ pub(crate) fn run(cmd: VehicleCommand) -> Result<(), CliError> {
         }
     }
     Ok(())
+}
+
+/// Write `lv` into `dir` in `format`; the paths written.
+fn export_vehicle(
+    lv: &LinearVehicle,
+    format: ExportFormat,
+    dir: &std::path::Path,
+) -> Result<Vec<std::path::PathBuf>, CliError> {
+    lv.validate()
+        .map_err(|e| CliError::Numerical(format!("vehicle `{}`: {e}", lv.name)))?;
+    let io =
+        |e: std::io::Error| CliError::Input(format!("option `--out` `{}`: {e}", dir.display()));
+    match format {
+        ExportFormat::Npy => kane_core::export::write_npy(lv, dir).map_err(io),
+        ExportFormat::Matlab => Ok(vec![kane_core::export::write_matlab(lv, dir).map_err(io)?]),
+        ExportFormat::Json => {
+            std::fs::create_dir_all(dir).map_err(io)?;
+            let p = dir.join("vehicle.json");
+            let text =
+                serde_json::to_string_pretty(&lv.to_json_value()).map_err(std::io::Error::other)?;
+            std::fs::write(&p, text + "\n").map_err(io)?;
+            Ok(vec![p])
+        }
+    }
 }
 
 fn print_matrices(out: &mut impl Write, lv: &LinearVehicle) -> std::io::Result<()> {
