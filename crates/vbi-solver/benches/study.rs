@@ -23,16 +23,17 @@ fn vehicle() -> kane_core::numeric::LinearVehicle {
     vbi_solver::cli::load_linear_vehicle("b-double", None).unwrap()
 }
 
-/// 8 hog values on a 28 m span at 100 km/h: superposition (2 crossings).
+/// One Fig. 5 column: 71 hog values (0-70 mm) on a 28 m span at 100 km/h, by superposition
+/// (2 crossings).
 #[divan::bench(sample_count = 10)]
-fn superposed_8_hogs(b: divan::Bencher) {
-    let (g, v) = (group(8), vehicle());
+fn superposed_71_hogs(b: divan::Bencher) {
+    let (g, v) = (group(71), vehicle());
     b.bench(|| run_group(&g, &v, Mode::Superpose).unwrap());
 }
 
-/// The same 8 cases run directly (8 crossings).
+/// The same 71 cases run directly (71 crossings).
 #[divan::bench(sample_count = 10)]
-fn direct_8_hogs(b: divan::Bencher) {
-    let (g, v) = (group(8), vehicle());
+fn direct_71_hogs(b: divan::Bencher) {
+    let (g, v) = (group(71), vehicle());
     b.bench(|| run_group(&g, &v, Mode::Direct).unwrap());
 }

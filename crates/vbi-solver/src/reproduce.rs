@@ -797,12 +797,27 @@ pub fn reproduce(
         threads.map_or(rayon::current_num_threads(), |t| t)
     );
     md.push_str(ASSUMPTIONS);
-    md.push_str("\n## Runs\n\n| data set | cases | resumed | computed | crossings integrated | s |\n|---|---|---|---|---|---|\n");
+    md.push_str(
+        "\n## Runs\n\nWall time of each data set on this machine in this run (shared; compare rows, not runs). \
+         `crossings` counts the crossings integrated (superposition: one per component), \
+         `cases/s` the cases delivered per second, `steps/s` the integrated time steps per \
+         second (approximate: run length / dt).\n\n\
+         | data set | cases | resumed | computed | crossings | s | cases/s | crossings/s | steps/s |\n\
+         |---|---|---|---|---|---|---|---|---|\n",
+    );
     for (n, r) in &ctx.runs {
+        let per = |x: f64| if r.seconds > 0.0 { x / r.seconds } else { 0.0 };
         let _ = writeln!(
             md,
-            "| {n} | {} | {} | {} | {} | {:.2} |",
-            r.cases, r.resumed, r.computed, r.crossings, r.seconds
+            "| {n} | {} | {} | {} | {} | {:.2} | {:.0} | {:.1} | {:.2e} |",
+            r.cases,
+            r.resumed,
+            r.computed,
+            r.crossings,
+            r.seconds,
+            per(r.computed as f64),
+            per(r.crossings as f64),
+            per(r.steps as f64)
         );
     }
     md.push('\n');
@@ -822,4 +837,9 @@ pub fn reproduce(
 
 const ASSUMPTIONS: &str = "## Assumptions\n\nThe paper does not state its damping, time step or approach length. Every run uses the scenario defaults of `vbi run`: bridge damping 0.5 % in every mode, 10 modes per span, rho = 19929 kg/m, EI = 6.6e10 N m^2, the time step of `integrate::default_dt` (written per row in the data), vehicle starting with its front axle at the first support and the run ending when the last axle leaves the last span (no approach or departure), Table 1 axle loads as static wheel loads, `--static exact` recovery (influence line of the tyre forces plus mode-acceleration correction, the solver's documented default), tyre damping 0. Class B roughness: ISO 8608 band 0.011-2.83 cycles/m, one realization per data set derived from the study seed 1; the same road for every vehicle, speed and hog (the paper generated a new profile for each hog and speed, so its Class B maps carry sampling noise that ours do not). DAF = max total midspan moment / max static midspan moment of the same span. Hog: half-sine, the same on every span.\n";
 
-const DISCUSSION: &str = "## Why numbers differ\n\n- Unstated inputs: damping, time step and approach length change resonance heights by a few per cent; the paper's Table 3 speed and hog are unknown (the default 100 km/h / L/400 is our choice, not the paper's).\n- Static loads: the paper's axle loads (Table 1) do not follow from its own model's static equilibrium (ERRATA.md); we use the table's loads as wheel loads, as the paper says it does.\n- Errata: the corrected trailer-C stiffness signs (ERRATA.md) change the B-double's pitch frequencies and hence its critical speeds slightly.\n- Roughness: one realization, shared across the grid, instead of a new random profile per cell; Class B results are one sample of a random quantity, not a mean. `vbi sweep --realizations N` gives means and 95th percentiles.\n- Peak picking: our critical speeds and lengths are local maxima on the computed grid; the paper reads them off its contour plots.\n- Fig. 11 uses speeds by 2 km/h to keep `vbi reproduce all` under a minute (every N-span viaduct is its own crossing).\n";
+const DISCUSSION: &str = "## Summary of agreement\n\n\
+- Fig. 5, B-double, smooth road, hog 70 mm: critical speeds 74 and 115 km/h against the paper's 74 and 116; hog raises both peaks, as the paper says. SA6 and SA5 single-span trends agree only in part (SA6's strongest hog effect sits near 95 km/h, not at 140; SA5's hog lowers the 99 km/h peak, as in the paper).\n\
+- Fig. 8, B-double: span 1 peaks at 74 and 115 km/h (paper 73 and 115); the later spans peak at about 72 and 115-120 km/h against the paper's 77 and 124: the shift of the viaduct resonance to higher speeds is not reproduced.\n\
+- Table 3 at 100 km/h / 70 mm: span 1 equals the single span, and spans 4-15 settle, as in the paper, but our viaduct DAFs for B-double and SA6 are 0.06-0.09 higher than the paper's (RMS 0.059); the paper's speed and hog are unknown (tests/table3.rs finds RMS 0.0075 at 99 km/h, 44 mm, dt 1 ms).\n\
+- Figs. 11-12: VAF above 1 for B-double and SA6 and close to 1 for SA5, settling within a few spans, as the paper says; our B-double settles earlier (N = 2) than the paper's N of about 5.\n\n\
+## Why numbers differ\n\n- Unstated inputs: damping, time step and approach length change resonance heights by a few per cent; the paper's Table 3 speed and hog are unknown (the default 100 km/h / L/400 is our choice, not the paper's).\n- Static loads: the paper's axle loads (Table 1) do not follow from its own model's static equilibrium (ERRATA.md); we use the table's loads as wheel loads, as the paper says it does.\n- Errata: the corrected trailer-C stiffness signs (ERRATA.md) change the B-double's pitch frequencies and hence its critical speeds slightly.\n- Roughness: one realization, shared across the grid, instead of a new random profile per cell; Class B results are one sample of a random quantity, not a mean. `vbi sweep --realizations N` gives means and 95th percentiles.\n- Peak picking: our critical speeds and lengths are local maxima on the computed grid; the paper reads them off its contour plots.\n- Fig. 11 uses speeds by 2 km/h to keep `vbi reproduce all` under a minute (every N-span viaduct is its own crossing).\n";
