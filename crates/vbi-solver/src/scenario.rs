@@ -26,6 +26,10 @@ pub const DEFAULT_DAMPING_RATIO: f64 = 0.005;
 /// memory before anything could report it).
 pub const MAX_SPANS: usize = 1000;
 
+/// Longest road a scenario may describe (approach, spans and departure), m. Roughness is
+/// sampled every [`crate::profile::ROUGHNESS_DX_M`], so this also bounds its memory.
+pub const MAX_ROAD_M: f64 = 100_000.0;
+
 /// A crossing scenario. Every field has the default of `vbi run`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -227,6 +231,22 @@ impl Scenario {
             if !(v.is_finite() && v >= 0.0) {
                 return Err(field(name, format!("must be zero or positive, got {v}")));
             }
+        }
+        let road = self.lengths().iter().sum::<f64>() + self.approach_m + self.departure_m;
+        if road > MAX_ROAD_M {
+            let name = if self.approach_m > self.departure_m && self.approach_m > road / 2.0 {
+                "approach_m"
+            } else if self.departure_m > road / 2.0 {
+                "departure_m"
+            } else if self.span_lengths_m.is_some() {
+                "span_lengths_m"
+            } else {
+                "span_length_m"
+            };
+            return Err(field(
+                name,
+                format!("the road would be {road:e} m long, more than {MAX_ROAD_M} m"),
+            ));
         }
         if let Some(h) = self.hog_mm {
             // A camber beyond L/100 is not a hog any more; a downward "hog" of the same size
