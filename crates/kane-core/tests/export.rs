@@ -62,7 +62,9 @@ fn npy_reads_back_bit_exact() {
 
 /// A tiny reader for the subset of MATLAB the script uses: `name = [ rows; ];` matrices,
 /// `name = zeros(r, c);`, and string/cell lines (returned verbatim).
-fn parse_m(text: &str) -> (Vec<(String, DMatrix<f64>)>, Vec<(String, String)>) {
+type Parsed = (Vec<(String, DMatrix<f64>)>, Vec<(String, String)>);
+
+fn parse_m(text: &str) -> Parsed {
     let mut mats = Vec::new();
     let mut other = Vec::new();
     let mut lines = text.lines();
