@@ -347,3 +347,112 @@ fn superpose(
     }
     Ok(GroupResult { dt, spans: out })
 }
+
+/// Per-span results of the viaducts of `1..=n_max` equal spans of `s` (its `spans` ignored),
+/// from one crossing of the `n_max`-span viaduct: the `n`-span crossing is the same as the
+/// long one until the front axle leaves span `n` (later spans are untouched), so at that step
+/// the state is handed to a stepper of the `n`-span system ([`FastStepper::set_state`]), which
+/// finishes the `n`-span run. Costs about one long crossing plus `n_max - 1` tails of one
+/// vehicle length, instead of `n_max (n_max + 1) / 2` span crossings. Result `n - 1` is the
+/// `n`-span viaduct. `tests/study.rs` checks it against direct runs.
+pub fn prefix_viaducts(
+    s: &Scenario,
+    vehicle: &LinearVehicle,
+    n_max: usize,
+) -> Result<GroupResult, BatchError> {
+    if s.span_lengths_m.is_some() || n_max == 0 {
+        return Err(BatchError::Mismatch(
+            "prefix viaducts need equal spans (`spans`, `span_length_m`)".into(),
+        ));
+    }
+    let with = |n: usize| {
+        let mut c = s.clone();
+        c.spans = n;
+        c
+    };
+    let full = with(n_max);
+    let sys = full.system(vehicle.clone())?;
+    let dt = time_step(&full, vehicle)?;
+    let opts = full.options(false);
+    let probes = MidspanProbes::new(&sys, opts.static_method);
+    let ns = n_max;
+    let mut main = FastStepper::new(&sys, opts.newmark, dt)?;
+    let steps = (sys.duration() / dt).ceil() as usize;
+    // Peaks per span: moment, downward deflection, |acceleration|.
+    let mut peaks = vec![(f64::NEG_INFINITY, f64::NEG_INFINITY, 0.0f64); ns];
+    fn record(
+        probes: &MidspanProbes,
+        st: &crate::integrate::State<'_>,
+        peaks: &mut [(f64, f64, f64)],
+    ) {
+        for (k, p) in peaks.iter_mut().enumerate() {
+            let r = if st.span_active[k] {
+                probes.eval(k, st)
+            } else {
+                Midspan::default()
+            };
+            p.0 = p.0.max(r.moment);
+            p.1 = p.1.max(-r.deflection);
+            p.2 = p.2.max(r.acceleration.abs());
+        }
+    }
+    record(&probes, &main.state(), &mut peaks);
+    let ends: Vec<f64> = (0..ns)
+        .map(|k| sys.viaduct.starts[k] + sys.viaduct.spans[k].length())
+        .collect();
+    let front = |t: f64| sys.start_x + sys.speed * t;
+    let mut statics: Vec<(f64, f64)> = Vec::with_capacity(ns);
+    for k in 0..ns {
+        if k > 0 {
+            statics.push(statics[0]);
+        } else {
+            statics.push(static_peaks(&sys, 0, opts.static_method));
+        }
+    }
+    let result = |n: usize, peaks: &[(f64, f64, f64)]| -> Vec<SpanResult> {
+        (0..n)
+            .map(|k| {
+                let (mm, my, ma) = peaks[k];
+                let (ms, ys) = statics[k];
+                SpanResult {
+                    index: k + 1,
+                    daf: mm / ms,
+                    daf_deflection: my / ys,
+                    max_total_moment_nm: mm,
+                    max_static_moment_nm: ms,
+                    max_total_deflection_m: my,
+                    max_static_deflection_m: ys,
+                    max_abs_acceleration: ma,
+                }
+            })
+            .collect()
+    };
+    let mut out: Vec<Vec<SpanResult>> = vec![Vec::new(); ns];
+    let mut next = 1; // the shortest viaduct not yet branched off
+    for j in 0..=steps {
+        if j > 0 {
+            main.step()?;
+            record(&probes, &main.state(), &mut peaks);
+        }
+        // Branch every n whose last common step this is: the front axle is still on span n
+        // now and leaves it during the next step.
+        while next < ns && front((j + 1) as f64 * dt) > ends[next - 1] {
+            let n = next;
+            let sn = with(n);
+            let sys_n = sn.system(vehicle.clone())?;
+            let probes_n = MidspanProbes::new(&sys_n, opts.static_method);
+            let mut st = FastStepper::new(&sys_n, opts.newmark, dt)?;
+            st.set_state(&main.state())?;
+            let mut pk = peaks[..n].to_vec();
+            let steps_n = (sys_n.duration() / dt).ceil() as usize;
+            for _ in j + 1..=steps_n {
+                st.step()?;
+                record(&probes_n, &st.state(), &mut pk);
+            }
+            out[n - 1] = result(n, &pk);
+            next += 1;
+        }
+    }
+    out[ns - 1] = result(ns, &peaks);
+    Ok(GroupResult { dt, spans: out })
+}

@@ -544,6 +544,43 @@ impl<'s> FastStepper<'s> {
     pub fn system(&self) -> &CoupledSystem {
         self.sys
     }
+
+    /// Continue from `state`, taken from a run of a system with the same vehicle and time step
+    /// whose first spans equal this system's (e.g. a longer viaduct, before any tyre has left
+    /// the spans this system has): time, step, vehicle and modal displacements, velocities,
+    /// accelerations, tyre forces and span activity are copied; the tyre phases are recomputed
+    /// exactly at the next step. Used by `batch::prefix_viaducts`.
+    pub fn set_state(&mut self, state: &State<'_>) -> Result<(), IntegrationError> {
+        let (n, ns) = (self.st.u.len(), self.st.active.len());
+        let bad = |reason: &str| IntegrationError::Parameter {
+            field: "state",
+            value: state.time,
+            reason: reason.into(),
+        };
+        if state.u.len() < n || state.contact_forces.len() != self.nt {
+            return Err(bad(
+                "the state does not belong to a system with this vehicle and these spans",
+            ));
+        }
+        if state
+            .contact_span
+            .iter()
+            .any(|&s| s != OFF_BRIDGE && s >= ns)
+        {
+            return Err(bad("a tyre is on a span this system does not have"));
+        }
+        self.st.time = state.time;
+        self.st.step = state.step;
+        self.st.u.copy_from_slice(&state.u[..n]);
+        self.st.v.copy_from_slice(&state.v[..n]);
+        self.st.a.copy_from_slice(&state.a[..n]);
+        self.st.force.copy_from_slice(state.contact_forces);
+        self.st.cx.copy_from_slice(state.contact_x);
+        self.st.cspan.copy_from_slice(state.contact_span);
+        self.st.active.copy_from_slice(&state.span_active[..ns]);
+        self.tspan.fill(OFF_BRIDGE);
+        Ok(())
+    }
 }
 
 impl Stepper for FastStepper<'_> {

@@ -361,7 +361,36 @@ pub fn sweep(
     write_atomic(&opts.out, &kept)?;
     let resumed = done.len();
     // Work items: (mode from the full group, remaining cases).
-    let mut work: Vec<(Mode, Vec<&Case>)> = Vec::new();
+    // Work items: (mode, cases, n_max); n_max > 0 marks viaducts of 1..=n_max equal spans that
+    // differ only in the number of spans, run as one long crossing with branches
+    // ([`crate::batch::prefix_viaducts`]); n_max comes from the whole study.
+    let prefix_key = |s: &crate::scenario::Scenario| -> Option<String> {
+        if s.span_lengths_m.is_some() {
+            return None;
+        }
+        let mut k = s.clone();
+        k.spans = 0;
+        Some(k.to_ron())
+    };
+    let mut prefix: BTreeMap<String, (usize, HashSet<usize>)> = BTreeMap::new();
+    for r in groups(&cases) {
+        let full: Vec<_> = cases[r.clone()]
+            .iter()
+            .map(|c| c.scenario.clone())
+            .collect();
+        if plan(&full) == Mode::Direct {
+            for c in &cases[r] {
+                if let Some(k) = prefix_key(&c.scenario) {
+                    let e = prefix.entry(k).or_default();
+                    e.0 = e.0.max(c.scenario.spans);
+                    e.1.insert(c.scenario.spans);
+                }
+            }
+        }
+    }
+    prefix.retain(|_, e| e.1.len() > 1);
+    let mut held: BTreeMap<String, Vec<&Case>> = BTreeMap::new();
+    let mut work: Vec<(Mode, Vec<&Case>, usize)> = Vec::new();
     for r in &mine {
         let full: Vec<_> = cases[r.clone()]
             .iter()
@@ -376,16 +405,26 @@ pub fn sweep(
             continue;
         }
         match mode {
-            Mode::Superpose => work.push((mode, rest)),
-            Mode::Direct => work.extend(rest.into_iter().map(|c| (mode, vec![c]))),
+            Mode::Superpose => work.push((mode, rest, 0)),
+            Mode::Direct => {
+                for c in rest {
+                    match prefix_key(&c.scenario).filter(|k| prefix.contains_key(k)) {
+                        Some(k) => held.entry(k).or_default().push(c),
+                        None => work.push((mode, vec![c], 0)),
+                    }
+                }
+            }
         }
+    }
+    for (k, cs) in held {
+        work.push((Mode::Direct, cs, prefix[&k].0));
     }
     if let Some(m) = opts.max_groups {
         work.truncate(m);
     }
     // Vehicles, once each.
     let mut vehicles: HashMap<(String, String), LinearVehicle> = HashMap::new();
-    for (_, cs) in &work {
+    for (_, cs, _) in &work {
         let s = &cs[0].scenario;
         let key = (s.vehicle.clone(), format!("{:?}", s.static_loads));
         if let std::collections::hash_map::Entry::Vacant(e) = vehicles.entry(key) {
@@ -395,7 +434,7 @@ pub fn sweep(
     let todo: usize = work.iter().map(|w| w.1.len()).sum();
     let expected_crossings: usize = work
         .iter()
-        .map(|(m, cs)| {
+        .map(|(m, cs, _)| {
             let sc: Vec<_> = cs.iter().map(|c| c.scenario.clone()).collect();
             cost(&sc, *m).0
         })
@@ -424,11 +463,22 @@ pub fn sweep(
         let vehicles = &vehicles;
         scope.spawn(move || {
             pool.install(|| {
-                work.par_iter().for_each_with(tx, |tx, (mode, cs)| {
+                work.par_iter().for_each_with(tx, |tx, (mode, cs, n_max)| {
                     let s0 = &cs[0].scenario;
                     let v = &vehicles[&(s0.vehicle.clone(), format!("{:?}", s0.static_loads))];
                     let sc: Vec<_> = cs.iter().map(|c| c.scenario.clone()).collect();
-                    let msg = match run_group(&sc, v, *mode) {
+                    let result = if *n_max > 0 {
+                        crate::batch::prefix_viaducts(s0, v, *n_max).map(|g| GroupResult {
+                            dt: g.dt,
+                            spans: cs
+                                .iter()
+                                .map(|c| g.spans[c.scenario.spans - 1].clone())
+                                .collect(),
+                        })
+                    } else {
+                        run_group(&sc, v, *mode)
+                    };
+                    let msg = match result {
                         Ok(GroupResult { dt, spans }) => {
                             let mut text = String::new();
                             let mut steps = 0u64;
@@ -440,7 +490,7 @@ pub fn sweep(
                             for (c, sp) in cs.iter().zip(&spans) {
                                 text.push_str(&rows(c, dt, sp));
                             }
-                            let (n, _) = cost(&sc, *mode);
+                            let n = if *n_max > 0 { 1 } else { cost(&sc, *mode).0 };
                             if dt > 0.0 {
                                 steps = (n as f64 * dur(s0) / dt) as u64;
                             }

@@ -103,6 +103,40 @@ fn superposition_equals_direct_runs() {
     }
 }
 
+/// The viaducts of 1..4 spans from one 4-span crossing with branches equal direct runs, on a
+/// smooth and a Class B road.
+#[test]
+fn prefix_viaducts_equal_direct_runs() {
+    let v = vehicle("sa5");
+    for roughness in [None, Some(IsoClass::B)] {
+        let s = Scenario {
+            vehicle: "sa5".into(),
+            span_length_m: 16.0,
+            speed_kmh: 130.0,
+            roughness,
+            seed: 5,
+            ..Scenario::default()
+        };
+        let g = vbi_solver::batch::prefix_viaducts(&s, &v, 4).unwrap();
+        for n in 1..=4 {
+            let d = direct(
+                &Scenario {
+                    spans: n,
+                    ..s.clone()
+                },
+                &v,
+            )
+            .unwrap();
+            assert_eq!(g.dt, d.dt);
+            assert_same(
+                &g.spans[n - 1],
+                &d.spans,
+                &format!("{roughness:?}, {n} spans"),
+            );
+        }
+    }
+}
+
 fn tiny() -> Study {
     Study {
         name: "tiny".into(),
