@@ -163,7 +163,9 @@ fn apply(seed: &str, muts: &[Mutation]) -> Vec<u8> {
     s
 }
 
-fn fuzz(name: &str, seeds: &[String], check: impl Fn(&str)) {
+/// `check` returns how far the input got (0 = refused by the parser); the counts are printed.
+fn fuzz(name: &str, seeds: &[String], check: impl Fn(&str) -> usize) {
+    let reached = std::cell::RefCell::new([0usize; 5]);
     let mut runner = TestRunner::new(Config {
         cases: cases(),
         failure_persistence: None,
@@ -175,11 +177,17 @@ fn fuzz(name: &str, seeds: &[String], check: impl Fn(&str)) {
         let bytes = apply(&seeds[k], &muts);
         let text = String::from_utf8_lossy(&bytes);
         let t = Instant::now();
-        check(&text);
+        let stage = check(&text).min(4);
+        reached.borrow_mut()[stage] += 1;
         prop_assert!(t.elapsed() < BOUND, "took {:?} on {:?}", t.elapsed(), text);
         Ok(())
     });
-    eprintln!("fuzz {name}: {} cases in {:.1?}", cases(), t0.elapsed());
+    eprintln!(
+        "fuzz {name}: {} cases in {:.1?}; stage reached (0 = refused by the parser): {:?}",
+        cases(),
+        t0.elapsed(),
+        reached.borrow()
+    );
     if let Err(e) = result {
         panic!("fuzz {name}: {e}");
     }
@@ -195,13 +203,20 @@ fn vehicle_seeds() -> Vec<String> {
 #[test]
 fn fuzz_vehicle_ron() {
     fuzz("vehicle", &vehicle_seeds(), |text| {
-        if let Ok(v) = kane_core::Vehicle::from_ron(text)
-            && let Ok(d) = kane_core::derive(&v)
-            && let Ok(lv) = d.linear_vehicle()
-            && lv.validate().is_ok()
-        {
-            let _ = lv.modes();
+        let Ok(v) = kane_core::Vehicle::from_ron(text) else {
+            return 0;
+        };
+        let Ok(d) = kane_core::derive(&v) else {
+            return 1;
+        };
+        let Ok(lv) = d.linear_vehicle() else {
+            return 2;
+        };
+        if lv.validate().is_err() {
+            return 3;
         }
+        let _ = lv.modes();
+        4
     });
 }
 
@@ -225,12 +240,19 @@ fn scenario_seeds() -> Vec<String> {
 fn fuzz_scenario_ron() {
     use vbi_solver::scenario::Scenario;
     fuzz("scenario", &scenario_seeds(), |text| {
-        if let Ok(s) = Scenario::from_ron(text)
-            && s.validate().is_ok()
-            && let Ok(v) = s.viaduct()
-        {
-            let _ = s.profile(&v);
+        let Ok(s) = Scenario::from_ron(text) else {
+            return 0;
+        };
+        if s.validate().is_err() {
+            return 1;
         }
+        let Ok(v) = s.viaduct() else {
+            return 2;
+        };
+        if s.profile(&v).is_err() {
+            return 3;
+        }
+        4
     });
 }
 
@@ -242,10 +264,12 @@ fn fuzz_profile_csv() {
         "0,0\n1,1e-3\n".to_string(),
     ];
     fuzz("profile", &seeds, |text| {
-        if let Ok(t) = vbi_solver::profile::Table::from_csv(text) {
-            for x in [f64::NEG_INFINITY, -1.0, 0.0, 0.5, 2.0, 1e300, f64::NAN] {
-                let _ = t.eval(x);
-            }
+        let Ok(t) = vbi_solver::profile::Table::from_csv(text) else {
+            return 0;
+        };
+        for x in [f64::NEG_INFINITY, -1.0, 0.0, 0.5, 2.0, 1e300, f64::NAN] {
+            let _ = t.eval(x);
         }
+        4
     });
 }
