@@ -492,7 +492,12 @@ pub fn sweep(
                             }
                             let n = if *n_max > 0 { 1 } else { cost(&sc, *mode).0 };
                             if dt > 0.0 {
-                                steps = (n as f64 * dur(s0) / dt) as u64;
+                                let long = crate::scenario::Scenario {
+                                    spans: (*n_max).max(1),
+                                    ..s0.clone()
+                                };
+                                let d = if *n_max > 0 { dur(&long) } else { dur(s0) };
+                                steps = (n as f64 * d / dt) as u64;
                             }
                             Ok((text, cs.len(), n, steps))
                         }
