@@ -248,6 +248,50 @@ fn sweeps_resume_are_deterministic_and_shard() {
     let _ = std::fs::remove_dir_all(&d);
 }
 
+/// A sweep over the number of spans goes through one long crossing per cell
+/// (`prefix_viaducts`) and gives the numbers of direct runs, whatever the thread count.
+#[test]
+fn sweeps_over_the_number_of_spans() {
+    let st = Study {
+        base: Scenario {
+            span_length_m: 16.0,
+            ..Scenario::default()
+        },
+        vehicle: vec!["sa5".into()],
+        spans: vec![1, 2, 3],
+        speed_kmh: vec![125.0, 135.0],
+        ..Study::default()
+    };
+    let d = dir("nspan");
+    let (a, b) = (d.join("a.csv"), d.join("b.csv"));
+    sweep(&st, &opts(&a, 1), &resolve).unwrap();
+    sweep(&st, &opts(&b, 2), &resolve).unwrap();
+    assert_eq!(read(&a), read(&b));
+    let t = vbi_solver::sweep::Table::read(&a).unwrap();
+    let v = vehicle("sa5");
+    let cases = st.cases().unwrap();
+    let (cc, cs, cd) = (
+        t.col("case").unwrap(),
+        t.col("span").unwrap(),
+        t.col("daf").unwrap(),
+    );
+    assert_eq!(t.rows.len(), 2 * (1 + 2 + 3));
+    for c in &cases {
+        let dr = direct(&c.scenario, &v).unwrap();
+        for r in t.rows.iter().filter(|r| r[cc] == c.index.to_string()) {
+            let k: usize = r[cs].parse().unwrap();
+            let x: f64 = r[cd].parse().unwrap();
+            let y = dr.spans[k - 1].daf;
+            assert!(
+                (x - y).abs() <= 1e-9 * y,
+                "case {} span {k}: {x} vs {y}",
+                c.index
+            );
+        }
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}
+
 #[test]
 fn a_file_from_another_tool_is_not_overwritten() {
     let d = dir("foreign");
