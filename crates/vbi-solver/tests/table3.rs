@@ -11,27 +11,9 @@ use kane_core::StaticLoads;
 use vbi_solver::response::{StaticMethod, cross};
 use vbi_solver::scenario::Scenario;
 
-/// Table 3: rows "single span", then spans 1..15; columns B-double, SA6, SA5.
-const TABLE3: [[f64; 3]; 16] = [
-    [1.128, 1.128, 1.054],
-    [1.128, 1.128, 1.054],
-    [1.179, 1.199, 1.045],
-    [1.172, 1.206, 1.044],
-    [1.169, 1.208, 1.044],
-    [1.169, 1.209, 1.045],
-    [1.168, 1.207, 1.045],
-    [1.168, 1.208, 1.045],
-    [1.168, 1.208, 1.045],
-    [1.168, 1.207, 1.045],
-    [1.168, 1.208, 1.045],
-    [1.168, 1.208, 1.045],
-    [1.168, 1.208, 1.045],
-    [1.168, 1.208, 1.045],
-    [1.168, 1.208, 1.045],
-    [1.168, 1.208, 1.045],
-];
-
-const VEHICLES: [&str; 3] = ["b-double", "sa6", "sa5"];
+// Table 3: rows "single span", then spans 1..15; columns B-double, SA6, SA5 (one copy,
+// kept with the report that prints it).
+use vbi_solver::reproduce::{TABLE3, VEHICLES};
 
 #[derive(Clone, Copy, Debug)]
 struct Set {
