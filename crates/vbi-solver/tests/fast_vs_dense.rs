@@ -2,6 +2,9 @@
 
 mod common;
 
+use kane_core::StaticLoads;
+use kane_core::numeric::LinearVehicle;
+use nalgebra::DMatrix;
 use vbi_solver::bridge::{Damping, Span};
 use vbi_solver::coupling::CoupledSystem;
 use vbi_solver::integrate::{DenseStepper, FastStepper, Newmark, Stepper};
@@ -9,6 +12,10 @@ use vbi_solver::profile::{Hog, IsoClass, RoadProfile, Roughness};
 use vbi_solver::viaduct::Viaduct;
 
 fn system(ct: f64) -> CoupledSystem {
+    system_with(common::half_car(ct))
+}
+
+fn system_with(vehicle: LinearVehicle) -> CoupledSystem {
     // Three unequal spans with different modes and damping so every structural case occurs:
     // tyres on two spans at once, free spans behind, spans ahead at rest, joints.
     let spans = [
@@ -37,7 +44,7 @@ fn system(ct: f64) -> CoupledSystem {
     let v = Viaduct::new(&spans, 6.0, 4.0).unwrap();
     let r = Roughness::new(IsoClass::C, 11);
     let p = RoadProfile::new(&v, Hog::Sine(0.02), Some(&r)).unwrap();
-    CoupledSystem::new(common::half_car(ct), v, p, 20.0).unwrap()
+    CoupledSystem::new(vehicle, v, p, 20.0).unwrap()
 }
 
 fn compare(sys: &CoupledSystem, nm: Newmark) {
@@ -65,7 +72,8 @@ fn compare(sys: &CoupledSystem, nm: Newmark) {
             .fold(0.0, f64::max)
             .max(1e-300);
         for (f, d) in hist_f.iter().zip(&hist_d) {
-            worst = worst.max((f.0[j] - d.0[j]).abs() / scale);
+            let r = (f.0[j] - d.0[j]).abs() / scale;
+            worst = worst.max(r);
         }
     }
     for i in 0..sys.tyres() {
@@ -93,4 +101,93 @@ fn agree_with_tyre_damping_and_other_newmark_parameters() {
             gamma: 0.6,
         },
     );
+}
+
+/// Each step of the dense reference taken from the structured stepper's state: the largest
+/// one-step difference, relative to each unknown's largest magnitude over the run.
+fn one_step_difference(sys: &CoupledSystem) -> f64 {
+    let dt = 5.0e-4;
+    let mut fast = FastStepper::new(sys, Newmark::default(), dt).unwrap();
+    let mut dense = DenseStepper::new(sys, Newmark::default(), dt).unwrap();
+    let steps = (sys.duration() / dt).ceil() as usize;
+    let (mut hist_f, mut hist_d) = (Vec::with_capacity(steps), Vec::with_capacity(steps));
+    for _ in 0..steps {
+        dense.set_state(&fast.state()).unwrap();
+        fast.step().unwrap();
+        dense.step().unwrap();
+        hist_f.push(fast.state().u.to_vec());
+        hist_d.push(dense.state().u.to_vec());
+    }
+    let mut worst = 0.0f64;
+    for j in 0..sys.total_dofs() {
+        let scale = hist_d.iter().map(|h| h[j].abs()).fold(1e-300, f64::max);
+        for (f, d) in hist_f.iter().zip(&hist_d) {
+            worst = worst.max((f[j] - d[j]).abs() / scale);
+        }
+    }
+    worst
+}
+
+#[test]
+fn agree_for_nine_tyres_listed_out_of_driving_order() {
+    // The B-double (9 tyres over 25 m) stands on up to three of these short spans at once, so
+    // the contact system has several groups and more than two chunks of lanes; its contacts
+    // are reversed and interleaved so the stepper's internal driving order differs from theirs.
+    let mut v = vbi_solver::cli::load_linear_vehicle("b-double", Some(StaticLoads::Given))
+        .expect("built-in vehicle");
+    let n = v.contacts.len();
+    v.contacts = (0..n)
+        .map(|k| v.contacts[if k % 2 == 0 { n - 1 - k / 2 } else { k / 2 }].clone())
+        .collect();
+    // Over the whole run the two round-offs drift apart like a random walk (1.9e-9 on the
+    // tractor pitch after 6,000 steps, the same with the earlier unpadded kernel), so compare
+    // single steps from one state: two factorizations of the same equations agree to the
+    // round-off of one solve (measured 2.8e-14; the bound leaves a factor of ~400 for other
+    // compilers and targets while still catching any wrong term, which shows at 1e-6 or more).
+    let worst = one_step_difference(&system_with(v));
+    assert!(
+        worst < 1e-11,
+        "largest one-step relative difference {worst:e}"
+    );
+}
+
+#[test]
+fn agree_for_tyres_under_a_rigid_body() {
+    // No axle masses: each tyre couples to bounce and pitch (a coupling row that is not a unit
+    // vector). Six tyres at levers symmetric about the centre of gravity, so equal static loads
+    // are in equilibrium; K = sum k_t g g^T, C = sum c_t g g^T.
+    let (m, i, kt, ct) = (20000.0, 90000.0, 1.5e6, 3000.0);
+    let levers = [-4.8, -3.5, -2.2, 2.2, 3.5, 4.8];
+    let mut k = DMatrix::zeros(2, 2);
+    let mut c = DMatrix::zeros(2, 2);
+    let contacts = levers
+        .iter()
+        .map(|&l| {
+            let g = [1.0, l];
+            for a in 0..2 {
+                for b in 0..2 {
+                    k[(a, b)] += kt * g[a] * g[b];
+                    c[(a, b)] += ct * g[a] * g[b];
+                }
+            }
+            kane_core::numeric::Contact {
+                axle: format!("tyre{l}"),
+                dof: None,
+                coupling: g.to_vec(),
+                offset_m: 4.8 - l,
+                tyre_stiffness: kt,
+                tyre_damping: ct,
+                static_load_n: m * common::G / levers.len() as f64,
+            }
+        })
+        .collect();
+    let v = LinearVehicle {
+        name: "rigid".into(),
+        dofs: vec!["body.bounce".into(), "body.pitch".into()],
+        mass: DMatrix::from_row_slice(2, 2, &[m, 0.0, 0.0, i]),
+        damping: c,
+        stiffness: k,
+        contacts,
+    };
+    compare(&system_with(v), Newmark::default());
 }

@@ -1,0 +1,219 @@
+//! Small dense kernels on vectors padded to whole chunks of [`LANES`] values.
+//!
+//! The structured step works on vectors of the size of the tyre count (about 9) and the
+//! vehicle DOF count (about 13), and on blocks of about 10 modes. Loops of such variable,
+//! short lengths spend most of their instructions on bounds checks, remainders and loop
+//! control; padded with zeros to a multiple of four and walked in fixed chunks, each chunk is
+//! a few packed multiply-adds and the accumulators stay in registers. Padding lanes hold exact
+//! zeros, so they add nothing to any result.
+
+/// Width of a chunk: four `f64`, one AVX register or two SSE2 registers.
+pub const LANES: usize = 4;
+
+/// `n` rounded up to whole chunks.
+pub fn padded(n: usize) -> usize {
+    n.next_multiple_of(LANES)
+}
+
+/// Widest block of chunks whose accumulators stay in registers.
+const MAX_CHUNKS: usize = 4;
+
+/// `out += sum_j coef[j] * row_j`, where row `j` starts at `rows[j * stride]` and has (at least)
+/// `out.len()` values; `out.len()` is a multiple of [`LANES`]. Walked in blocks of up to
+/// [`MAX_CHUNKS`] chunks, each block summed over `j` in registers.
+#[inline]
+pub fn add_combination(out: &mut [f64], rows: &[f64], stride: usize, coef: &[f64]) {
+    debug_assert!(out.len().is_multiple_of(LANES));
+    let mut lo = 0;
+    while lo < out.len() {
+        let chunks = ((out.len() - lo) / LANES).min(MAX_CHUNKS);
+        let (o, r) = (&mut out[lo..lo + chunks * LANES], &rows[lo..]);
+        match chunks {
+            1 => add_combination_block::<1>(o, r, stride, coef),
+            2 => add_combination_block::<2>(o, r, stride, coef),
+            3 => add_combination_block::<3>(o, r, stride, coef),
+            _ => add_combination_block::<MAX_CHUNKS>(o, r, stride, coef),
+        }
+        lo += chunks * LANES;
+    }
+}
+
+/// [`add_combination`] on exactly `C` chunks.
+#[inline(always)]
+fn add_combination_block<const C: usize>(
+    out: &mut [f64],
+    rows: &[f64],
+    stride: usize,
+    coef: &[f64],
+) {
+    let mut acc = [[0.0; LANES]; C];
+    for (j, &x) in coef.iter().enumerate() {
+        let row = &rows[j * stride..j * stride + C * LANES];
+        for c in 0..C {
+            for l in 0..LANES {
+                acc[c][l] += x * row[c * LANES + l];
+            }
+        }
+    }
+    for c in 0..C {
+        for l in 0..LANES {
+            out[c * LANES + l] += acc[c][l];
+        }
+    }
+}
+
+/// `out[j] -= row_j . x` for each `j`, row `j` starting at `rows[j * stride]`; `x.len()` is a
+/// multiple of [`LANES`].
+#[inline]
+pub fn sub_products(out: &mut [f64], rows: &[f64], stride: usize, x: &[f64]) {
+    debug_assert!(x.len().is_multiple_of(LANES));
+    match x.len() / LANES {
+        1 => sub_products_block::<1>(out, rows, stride, x),
+        2 => sub_products_block::<2>(out, rows, stride, x),
+        3 => sub_products_block::<3>(out, rows, stride, x),
+        4 => sub_products_block::<4>(out, rows, stride, x),
+        _ => {
+            for (j, o) in out.iter_mut().enumerate() {
+                *o -= dot(&rows[j * stride..j * stride + x.len()], x);
+            }
+        }
+    }
+}
+
+/// [`sub_products`] with `x` of exactly `C` chunks, held in registers across the rows.
+#[inline(always)]
+fn sub_products_block<const C: usize>(out: &mut [f64], rows: &[f64], stride: usize, x: &[f64]) {
+    let x = &x[..C * LANES];
+    for (j, o) in out.iter_mut().enumerate() {
+        let row = &rows[j * stride..j * stride + C * LANES];
+        let mut acc = [0.0; LANES];
+        for c in 0..C {
+            for l in 0..LANES {
+                acc[l] += row[c * LANES + l] * x[c * LANES + l];
+            }
+        }
+        *o -= (acc[0] + acc[1]) + (acc[2] + acc[3]);
+    }
+}
+
+/// `x . y` for equal lengths that are multiples of [`LANES`], with one accumulator per lane.
+#[inline]
+pub fn dot(x: &[f64], y: &[f64]) -> f64 {
+    debug_assert!(x.len() == y.len() && x.len().is_multiple_of(LANES));
+    let mut acc = [0.0; LANES];
+    for (a, b) in x.chunks_exact(LANES).zip(y.chunks_exact(LANES)) {
+        for l in 0..LANES {
+            acc[l] += a[l] * b[l];
+        }
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3])
+}
+
+/// Mode shapes `amp sin(j theta)` for `j = 1..=rows` on every lane, by the recurrence
+/// `sin((j+1) t) = 2 cos t sin(j t) - sin((j-1) t)`, into `phi` (row `j-1` at `(j-1) * w`,
+/// `w = sin.len()`) and `scale[j-1]` times them into `psi`. `sin`, `cos`: the lanes' phases;
+/// `work`: `2 w` values of workspace.
+pub fn sine_series(
+    phi: &mut [f64],
+    psi: &mut [f64],
+    scale: &[f64],
+    amp: f64,
+    (sin, cos): (&[f64], &[f64]),
+    work: &mut [f64],
+) {
+    let w = sin.len();
+    let (cur, prev) = work[..2 * w].split_at_mut(w);
+    let cos = &cos[..w];
+    cur.copy_from_slice(sin);
+    prev.fill(0.0);
+    for (j, &dj) in scale.iter().enumerate() {
+        let (ph, ps) = (&mut phi[j * w..(j + 1) * w], &mut psi[j * w..(j + 1) * w]);
+        let dj = dj * amp;
+        for l in 0..w {
+            ph[l] = amp * cur[l];
+            ps[l] = dj * cur[l];
+            let next = 2.0 * cos[l] * cur[l] - prev[l];
+            prev[l] = cur[l];
+            cur[l] = next;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn rows(m: usize, stride: usize) -> Vec<f64> {
+        (0..m * stride)
+            .map(|k| ((k * 7919) % 101) as f64 / 13.0 - 3.0)
+            .collect()
+    }
+
+    // The kernels sum in another order (one accumulator per lane), so they agree with the plain
+    // sums to a few ulps: a relative 1e-14 for sums of at most 12 terms of size ~10.
+    fn close(a: f64, b: f64) -> bool {
+        (a - b).abs() <= 1e-14 * (1.0 + a.abs().max(b.abs()))
+    }
+
+    #[test]
+    fn add_combination_equals_plain_sums() {
+        for w in [4, 8, 12, 16, 20, 28] {
+            add_combination_case(7, w + 4, w);
+        }
+    }
+
+    fn add_combination_case(m: usize, stride: usize, w: usize) {
+        let r = rows(m, stride);
+        let coef: Vec<f64> = (0..m).map(|j| j as f64 * 0.5 - 1.25).collect();
+        let mut out = vec![1.0; w];
+        add_combination(&mut out, &r, stride, &coef);
+        for l in 0..w {
+            let want = 1.0 + (0..m).map(|j| coef[j] * r[j * stride + l]).sum::<f64>();
+            assert!(close(out[l], want), "lane {l}: {} vs {want}", out[l]);
+        }
+    }
+
+    #[test]
+    fn sub_products_and_dot_equal_plain_sums() {
+        for stride in [4, 8, 12, 16, 20] {
+            sub_products_case(5, stride);
+        }
+    }
+
+    #[test]
+    fn sine_series_equals_sines() {
+        let theta = [0.3, 1.1, 0.0, 2.9];
+        let (sin, cos): (Vec<f64>, Vec<f64>) = theta.iter().map(|t: &f64| t.sin_cos()).unzip();
+        let scale = [2.0, 0.5, 3.0, 1.5, 0.25];
+        let (mut phi, mut psi) = (vec![0.0; 20], vec![0.0; 20]);
+        let mut work = vec![0.0; 8];
+        sine_series(&mut phi, &mut psi, &scale, 0.7, (&sin, &cos), &mut work);
+        for j in 0..5 {
+            for l in 0..4 {
+                let want = 0.7 * ((j + 1) as f64 * theta[l]).sin();
+                // The recurrence loses about one ulp per order: 1e-14 for five orders.
+                assert!((phi[j * 4 + l] - want).abs() < 1e-14, "j {j} lane {l}");
+                assert!(
+                    (psi[j * 4 + l] - scale[j] * want).abs() < 1e-13,
+                    "j {j} lane {l}"
+                );
+            }
+        }
+        // A lane that starts at sin = 0 stays exactly 0 (how lanes outside a group are kept).
+        assert!((0..5).all(|j| phi[j * 4 + 2] == 0.0 && psi[j * 4 + 2] == 0.0));
+    }
+
+    fn sub_products_case(m: usize, stride: usize) {
+        let r = rows(m, stride);
+        let x: Vec<f64> = (0..stride).map(|l| 2.0 - l as f64 * 0.75).collect();
+        let mut out = vec![0.5; m];
+        sub_products(&mut out, &r, stride, &x);
+        for j in 0..m {
+            let want = 0.5 - (0..stride).map(|l| r[j * stride + l] * x[l]).sum::<f64>();
+            assert!(close(out[j], want), "row {j}: {} vs {want}", out[j]);
+        }
+        assert_eq!(padded(9), 12);
+        assert_eq!(padded(12), 12);
+        assert_eq!(padded(0), 0);
+    }
+}
