@@ -4,11 +4,12 @@
 //! (see [`lanes`](super::lanes)):
 //!
 //! - Tyres are kept internally in driving order (front first, by offset), padded with zero
-//!   lanes to `ntp`, a multiple of [`LANES`](super::lanes::LANES). The tyres standing on one span are consecutive,
+//!   lanes to `ntp`, a multiple of [`LANES`]. The tyres standing on one span are consecutive,
 //!   so each step the loaded spans form a few [`Group`]s `first..end`.
 //! - Each group has a block of mode shapes at the tyres, mode-major (`phi[j * ntp + lane]`),
-//!   zero on every lane outside the group. Products with the tyre vectors then run over all
-//!   lanes with no masking, and `S = sum_groups Phi^T D^-1 Phi` comes out block diagonal.
+//!   written on the chunks of lanes its tyres occupy ([`Group::lanes`]) and zero on the lanes
+//!   of other tyres there. Products with the tyre vectors then run over those chunks with no
+//!   masking, and `S = sum_groups Phi^T D^-1 Phi` comes out block diagonal.
 //! - The vehicle products (`K0^-1 (a0 M + a1 C)`, `K0^-1 C`, `K0^-1 G`) are one stack of
 //!   columns padded to `nvp` rows, applied as one linear combination.
 //!
@@ -18,9 +19,9 @@ use std::ops::Range;
 
 use nalgebra::DMatrix;
 
-use super::lanes::{add_combination, padded, sine_series, sub_products};
+use super::lanes::{LANES, add_combination, padded, sine_series, sub_products};
 use super::{
-    Common, Consts, IntegrationError, Newmark, OFF_BRIDGE, State, Stepper, cholesky_solve_in_place,
+    Common, Consts, IntegrationError, Newmark, OFF_BRIDGE, State, Stepper, cholesky_solve,
 };
 use crate::coupling::CoupledSystem;
 
@@ -38,6 +39,14 @@ struct Group {
     modes: usize,
 }
 
+impl Group {
+    /// The whole chunks of lanes the group's tyres occupy: its shape block is zero outside
+    /// them, so every product with the block runs over these lanes only.
+    fn lanes(&self) -> Range<usize> {
+        self.first / LANES * LANES..padded(self.end)
+    }
+}
+
 /// The structured stepper. Preallocates everything at construction; a step allocates nothing.
 #[derive(Clone, Debug)]
 pub struct FastStepper<'s> {
@@ -48,6 +57,8 @@ pub struct FastStepper<'s> {
     /// `nv` and `nt` padded to whole chunks.
     nvp: usize,
     ntp: usize,
+    /// Whether the CPU has AVX2 (the step then runs [`FastStepper::advance_avx2`]).
+    wide: bool,
     /// Largest mode count of any span (the row count of a group's shape block).
     maxm: usize,
     /// Internal tyre `i` is the vehicle's contact `order[i]` (driving order, front first).
@@ -85,9 +96,7 @@ pub struct FastStepper<'s> {
     /// Per group, `maxm` rows of `ntp` lanes: mode shapes at the tyres and `psi = D^-1 phi`.
     phi: Vec<f64>,
     psi: Vec<f64>,
-    /// Chebyshev recurrence of the shapes (two values per lane) and its starting sines for
-    /// one group.
-    rec: Vec<f64>,
+    /// Starting sines of one group's lanes (zero on the lanes of other tyres).
     start: Vec<f64>,
     r: Vec<f64>,
     rd: Vec<f64>,
@@ -101,8 +110,12 @@ pub struct FastStepper<'s> {
     /// Per lane: a modal sum across the tyre's span (`N_i y`, then deck deflection, velocity).
     ny: Vec<f64>,
     nyd: Vec<f64>,
-    /// Per lane: the load of the tyre on the deck in the Newmark right-hand side.
+    /// Per lane: the load of the tyre on the deck in the Newmark right-hand side, then the
+    /// tyre force.
     load: Vec<f64>,
+    /// Per tyre: `g_i . x` of some vehicle vector (see [`tyre_tops`]).
+    gq: Vec<f64>,
+    gv: Vec<f64>,
     /// One column of a shape block.
     col: Vec<f64>,
     rhs: Vec<f64>,
@@ -197,6 +210,7 @@ impl<'s> FastStepper<'s> {
             nt,
             nvp,
             ntp,
+            wide: cpu_has_avx2(),
             maxm,
             offs,
             dinv,
@@ -232,7 +246,6 @@ impl<'s> FastStepper<'s> {
             groups: Vec::with_capacity(nt),
             phi: vec![0.0; nt * maxm * ntp],
             psi: vec![0.0; nt * maxm * ntp],
-            rec: vec![0.0; 2 * ntp],
             start: vec![0.0; ntp],
             r: vec![0.0; nt],
             rd: vec![0.0; nt],
@@ -244,6 +257,8 @@ impl<'s> FastStepper<'s> {
             ny: vec![0.0; ntp],
             nyd: vec![0.0; ntp],
             load: vec![0.0; ntp],
+            gq: vec![0.0; nt],
+            gv: vec![0.0; nt],
             col: vec![0.0; maxm],
             rhs: vec![0.0; ntp],
             e: vec![0.0; nt * ntp],
@@ -284,7 +299,7 @@ struct NewmarkRange {
 impl NewmarkRange {
     /// `u~ = u + dt v + cu a`, `v~ = v + cv a`, `y = a1 u~ - v~` on the entries `m` of the
     /// state `(u, v, a)`.
-    #[inline]
+    #[inline(always)]
     fn predict(
         &self,
         m: Range<usize>,
@@ -304,7 +319,7 @@ impl NewmarkRange {
     }
 
     /// `a = a0 (u - u~)`, `v = v~ + gamma dt a`.
-    #[inline]
+    #[inline(always)]
     fn correct(&self, u: &mut [f64], v: &mut [f64], a: &mut [f64], ut: &[f64], vt: &[f64]) {
         let n = u.len();
         let (v, a, ut, vt) = (&mut v[..n], &mut a[..n], &ut[..n], &vt[..n]);
@@ -316,7 +331,7 @@ impl NewmarkRange {
 }
 
 /// Free-oscillator part of a span's Newmark solution: `gb = D^-1 (a0 u~ + C_b y)`.
-#[inline]
+#[inline(always)]
 fn free_oscillator(gb: &mut [f64], dinv: &[f64], cb: &[f64], ut: &[f64], y: &[f64], a0: f64) {
     let n = gb.len();
     let (dinv, cb, ut, y) = (&dinv[..n], &cb[..n], &ut[..n], &y[..n]);
@@ -325,12 +340,27 @@ fn free_oscillator(gb: &mut [f64], dinv: &[f64], cb: &[f64], ut: &[f64], y: &[f6
     }
 }
 
-/// `g . x` for a coupling row stored as a unit index or densely.
-#[inline]
-fn couple(unit: usize, g: &[f64], x: &[f64]) -> f64 {
-    match unit {
-        DENSE => g.iter().zip(x).map(|(g, x)| g * x).sum(),
-        a => x[a],
+/// Whether the step can run its AVX2 build.
+fn cpu_has_avx2() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx2")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
+/// `out_i = g_i . x`, the motion of the vehicle under each tyre, for coupling rows `g` (one
+/// row of `x.len()` per tyre) stored as a unit index where they are one.
+#[inline(always)]
+fn tyre_tops(out: &mut [f64], unit: &[usize], g: &[f64], x: &[f64]) {
+    for ((o, &u), gi) in out.iter_mut().zip(unit).zip(g.chunks_exact(x.len())) {
+        *o = match u {
+            DENSE => gi.iter().zip(x).map(|(g, x)| g * x).sum(),
+            a => x[a],
+        };
     }
 }
 
@@ -353,6 +383,28 @@ impl Stepper for FastStepper<'_> {
     }
 
     fn step(&mut self) -> Result<(), IntegrationError> {
+        #[cfg(target_arch = "x86_64")]
+        if self.wide {
+            // SAFETY: `wide` is set only when the CPU reports AVX2 (`FastStepper::new`).
+            return unsafe { self.advance_avx2() };
+        }
+        self.advance()
+    }
+}
+
+impl FastStepper<'_> {
+    /// [`FastStepper::advance`] compiled for AVX2: the lane kernels inlined into it run on
+    /// 256-bit registers, one instruction a chunk. Same operations in the same order as the
+    /// portable build (no fused multiply-add), so the results are bit-identical.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn advance_avx2(&mut self) -> Result<(), IntegrationError> {
+        self.advance()
+    }
+
+    /// One step (see the module docs).
+    #[inline(always)]
+    fn advance(&mut self) -> Result<(), IntegrationError> {
         // Every field as a local binding: the slices' pointers and lengths stay in registers.
         let FastStepper {
             sys,
@@ -361,6 +413,7 @@ impl Stepper for FastStepper<'_> {
             nt,
             nvp,
             ntp,
+            wide: _,
             maxm,
             order,
             offs,
@@ -383,7 +436,6 @@ impl Stepper for FastStepper<'_> {
             groups,
             phi,
             psi,
-            rec,
             start,
             r,
             rd,
@@ -395,6 +447,8 @@ impl Stepper for FastStepper<'_> {
             ny,
             nyd,
             load,
+            gq,
+            gv,
             col,
             rhs,
             e,
@@ -402,6 +456,9 @@ impl Stepper for FastStepper<'_> {
         } = self;
         let sys: &CoupledSystem = sys;
         let (nv, nt, nvp, ntp) = (*nv, *nt, *nvp, *ntp);
+        // Per-tyre arrays cut to `nt` so that the tyre loops need no bounds checks.
+        let (kt, ct, w, offset) = (&kt[..nt], &ct[..nt], &w[..nt], &offset[..nt]);
+        let (r, rd, gq, gv) = (&mut r[..nt], &mut rd[..nt], &mut gq[..nt], &mut gv[..nt]);
         let block = *maxm * ntp;
         let Consts {
             dt,
@@ -469,24 +526,25 @@ impl Stepper for FastStepper<'_> {
             r[i] = ri;
             rd[i] = sys.speed * slope;
         }
-        // Shape blocks: phi_j = A sin(j theta) by the recurrence sin((j+1) t) = 2 cos t sin(j t)
-        // - sin((j-1) t) on every lane at once; lanes outside the group start at sin = 0 and so
-        // stay exactly 0. psi = D^-1 phi alongside.
+        // Shape blocks: phi_j = A sin(j theta) on the group's lanes; the lanes of other tyres
+        // start at sin = 0 and so stay exactly 0. psi = D^-1 phi alongside.
         for (k, gr) in groups.iter().enumerate() {
-            let lanes = &mut start[..ntp];
+            let l = gr.lanes();
+            let lanes = &mut start[l.clone()];
             lanes.fill(0.0);
-            lanes[gr.first..gr.end].copy_from_slice(&sn[gr.first..gr.end]);
+            lanes[gr.first - l.start..gr.end - l.start].copy_from_slice(&sn[gr.first..gr.end]);
             sine_series(
-                &mut phi[k * block..],
-                &mut psi[k * block..],
+                &mut phi[k * block + l.start..],
+                &mut psi[k * block + l.start..],
+                ntp,
                 &dinv[gr.off..gr.off + gr.modes],
                 via.spans[gr.span].amplitude,
-                (lanes, cs),
-                rec,
+                (lanes, &cs[l]),
             );
         }
-        let shapes = |k: usize| &phi[k * block..(k + 1) * block];
-        let scaled = |k: usize| &psi[k * block..(k + 1) * block];
+        // Group k's blocks from its first lane: row j at `j * ntp`.
+        let shapes = |k: usize, l: &Range<usize>| &phi[k * block + l.start..(k + 1) * block];
+        let scaled = |k: usize, l: &Range<usize>| &psi[k * block + l.start..(k + 1) * block];
 
         // 2. Predictors u~ = u + dt v + (1/2 - beta) dt^2 a, v~ = v + (1 - gamma) dt a and
         //    y = a1 u~ - v~, on the vehicle and every active span; the free-oscillator part of
@@ -521,18 +579,29 @@ impl Stepper for FastStepper<'_> {
         ny.fill(0.0);
         load.fill(0.0);
         for (k, gr) in groups.iter().enumerate() {
-            add_combination(ny, shapes(k), ntp, &yb[gr.off..gr.off + gr.modes]);
+            let l = gr.lanes();
+            add_combination(
+                &mut ny[l.clone()],
+                shapes(k, &l),
+                ntp,
+                &yb[gr.off..gr.off + gr.modes],
+            );
         }
+        // With the bridge row of C_c y, N_i c_i (N_i.y_eta - g_i.y_q). Tyres off the bridge get a
+        // load too; no shape block has a nonzero on their lanes.
+        tyre_tops(gq, gunit, g, &yb[..nv]);
         for i in 0..nt {
             d[i] = kt[i] * r[i] + ct[i] * (rd[i] - ny[i]);
+            load[i] = w[i] + d[i] + ct[i] * gq[i];
         }
         for (k, gr) in groups.iter().enumerate() {
-            for i in gr.first..gr.end {
-                // Bridge row of C_c y: N_i c_i (N_i.y_eta - g_i.y_q).
-                let gy = couple(gunit[i], &g[i * nv..(i + 1) * nv], &yb[..nv]);
-                load[i] = w[i] + d[i] + ct[i] * gy;
-            }
-            sub_products(&mut gb[gr.off..gr.off + gr.modes], scaled(k), ntp, load);
+            let l = gr.lanes();
+            sub_products(
+                &mut gb[gr.off..gr.off + gr.modes],
+                scaled(k, &l),
+                ntp,
+                &load[l],
+            );
         }
 
         // 4. Vehicle without tyres: q_free = K0^-1 f_v = QA u~ - QC v~ + Y d.
@@ -547,21 +616,28 @@ impl Stepper for FastStepper<'_> {
         //    the rows of the group's `psi` block with the shapes at tyre i; it is zero outside
         //    the group and only its lower triangle (whole chunks of it) is formed.
         e.copy_from_slice(p0);
+        tyre_tops(gq, gunit, g, &qf[..nv]);
         for i in 0..nt {
-            rhs[i] = -couple(gunit[i], &g[i * nv..(i + 1) * nv], qf);
+            rhs[i] = -gq[i];
         }
         for (k, gr) in groups.iter().enumerate() {
-            let (ph, ps) = (shapes(k), scaled(k));
-            add_combination(rhs, ph, ntp, &gb[gr.off..gr.off + gr.modes]);
+            let l = gr.lanes();
+            let (ph, ps) = (shapes(k, &l), scaled(k, &l));
+            add_combination(&mut rhs[l.clone()], ph, ntp, &gb[gr.off..gr.off + gr.modes]);
             let col = &mut col[..gr.modes];
             for i in gr.first..gr.end {
-                for (j, c) in col.iter_mut().enumerate() {
-                    *c = ph[j * ntp + i];
+                for (c, row) in col.iter_mut().zip(ph.chunks(ntp)) {
+                    *c = row[i - l.start];
                 }
-                add_combination(&mut e[i * ntp..i * ntp + padded(i + 1)], ps, ntp, col);
+                add_combination(
+                    &mut e[i * ntp + l.start..i * ntp + padded(i + 1)],
+                    ps,
+                    ntp,
+                    col,
+                );
             }
         }
-        if !cholesky_solve_in_place(e, ntp, rhs, nt) {
+        if !cholesky_solve(e, ntp, rhs, nt) {
             return Err(IntegrationError::NotPositiveDefinite { time: t1 });
         }
         let p: &[f64] = rhs;
@@ -576,7 +652,13 @@ impl Stepper for FastStepper<'_> {
             }
         }
         for (k, gr) in groups.iter().enumerate() {
-            sub_products(&mut st.u[gr.off..gr.off + gr.modes], scaled(k), ntp, p);
+            let l = gr.lanes();
+            sub_products(
+                &mut st.u[gr.off..gr.off + gr.modes],
+                scaled(k, &l),
+                ntp,
+                &p[l],
+            );
         }
 
         // 7. Accelerations and velocities.
@@ -604,15 +686,17 @@ impl Stepper for FastStepper<'_> {
         ny.fill(0.0);
         nyd.fill(0.0);
         for (k, gr) in groups.iter().enumerate() {
-            let m = gr.off..gr.off + gr.modes;
-            add_combination(ny, shapes(k), ntp, &st.u[m.clone()]);
-            add_combination(nyd, shapes(k), ntp, &st.v[m]);
+            let (l, m) = (gr.lanes(), gr.off..gr.off + gr.modes);
+            add_combination(&mut ny[l.clone()], shapes(k, &l), ntp, &st.u[m.clone()]);
+            add_combination(&mut nyd[l.clone()], shapes(k, &l), ntp, &st.v[m]);
         }
+        tyre_tops(gq, gunit, g, &st.u[..nv]);
+        tyre_tops(gv, gunit, g, &st.v[..nv]);
         for i in 0..nt {
-            let gi = &g[i * nv..(i + 1) * nv];
-            let gq = couple(gunit[i], gi, &st.u[..nv]);
-            let gv = couple(gunit[i], gi, &st.v[..nv]);
-            st.force[order[i]] = w[i] + kt[i] * (r[i] + ny[i] - gq) + ct[i] * (rd[i] + nyd[i] - gv);
+            load[i] = w[i] + kt[i] * (r[i] + ny[i] - gq[i]) + ct[i] * (rd[i] + nyd[i] - gv[i]);
+        }
+        for (&o, &f) in order.iter().zip(&load[..nt]) {
+            st.force[o] = f;
         }
         st.time = t1;
         st.step += 1;

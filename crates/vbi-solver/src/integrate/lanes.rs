@@ -5,7 +5,8 @@
 //! short lengths spend most of their instructions on bounds checks, remainders and loop
 //! control; padded with zeros to a multiple of four and walked in fixed chunks, each chunk is
 //! a few packed multiply-adds and the accumulators stay in registers. Padding lanes hold exact
-//! zeros, so they add nothing to any result.
+//! zeros, so they add nothing to any result. The kernels are `inline(always)` so that they are
+//! compiled into the caller, including its AVX2 build.
 
 /// Width of a chunk: four `f64`, one AVX register or two SSE2 registers.
 pub const LANES: usize = 4;
@@ -21,7 +22,7 @@ const MAX_CHUNKS: usize = 4;
 /// `out += sum_j coef[j] * row_j`, where row `j` starts at `rows[j * stride]` and has (at least)
 /// `out.len()` values; `out.len()` is a multiple of [`LANES`]. Walked in blocks of up to
 /// [`MAX_CHUNKS`] chunks, each block summed over `j` in registers.
-#[inline]
+#[inline(always)]
 pub fn add_combination(out: &mut [f64], rows: &[f64], stride: usize, coef: &[f64]) {
     debug_assert!(out.len().is_multiple_of(LANES));
     let mut lo = 0;
@@ -64,7 +65,7 @@ fn add_combination_block<const C: usize>(
 
 /// `out[j] -= row_j . x` for each `j`, row `j` starting at `rows[j * stride]`; `x.len()` is a
 /// multiple of [`LANES`].
-#[inline]
+#[inline(always)]
 pub fn sub_products(out: &mut [f64], rows: &[f64], stride: usize, x: &[f64]) {
     debug_assert!(x.len().is_multiple_of(LANES));
     match x.len() / LANES {
@@ -97,7 +98,7 @@ fn sub_products_block<const C: usize>(out: &mut [f64], rows: &[f64], stride: usi
 }
 
 /// `x . y` for equal lengths that are multiples of [`LANES`], with one accumulator per lane.
-#[inline]
+#[inline(always)]
 pub fn dot(x: &[f64], y: &[f64]) -> f64 {
     debug_assert!(x.len() == y.len() && x.len().is_multiple_of(LANES));
     let mut acc = [0.0; LANES];
@@ -109,32 +110,43 @@ pub fn dot(x: &[f64], y: &[f64]) -> f64 {
     (acc[0] + acc[1]) + (acc[2] + acc[3])
 }
 
-/// Mode shapes `amp sin(j theta)` for `j = 1..=rows` on every lane, by the recurrence
-/// `sin((j+1) t) = 2 cos t sin(j t) - sin((j-1) t)`, into `phi` (row `j-1` at `(j-1) * w`,
-/// `w = sin.len()`) and `scale[j-1]` times them into `psi`. `sin`, `cos`: the lanes' phases;
-/// `work`: `2 w` values of workspace.
+/// Mode shapes `amp sin(j theta)` for `j = 1..=scale.len()` on `w = sin.len()` lanes (a
+/// multiple of [`LANES`]), by the recurrence `sin((j+1) t) = 2 cos t sin(j t) - sin((j-1) t)`,
+/// into row `j - 1` of `phi` (at `(j - 1) * stride`), and `scale[j-1]` times them into `psi`.
+/// `sin`, `cos`: the lanes' phases. The recurrence of a chunk stays in registers.
+#[inline(always)]
 pub fn sine_series(
     phi: &mut [f64],
     psi: &mut [f64],
+    stride: usize,
     scale: &[f64],
     amp: f64,
     (sin, cos): (&[f64], &[f64]),
-    work: &mut [f64],
 ) {
-    let w = sin.len();
-    let (cur, prev) = work[..2 * w].split_at_mut(w);
-    let cos = &cos[..w];
-    cur.copy_from_slice(sin);
-    prev.fill(0.0);
-    for (j, &dj) in scale.iter().enumerate() {
-        let (ph, ps) = (&mut phi[j * w..(j + 1) * w], &mut psi[j * w..(j + 1) * w]);
-        let dj = dj * amp;
-        for l in 0..w {
-            ph[l] = amp * cur[l];
-            ps[l] = dj * cur[l];
-            let next = 2.0 * cos[l] * cur[l] - prev[l];
-            prev[l] = cur[l];
-            cur[l] = next;
+    debug_assert!(sin.len().is_multiple_of(LANES) && cos.len() == sin.len());
+    for (c, (s4, c4)) in sin
+        .chunks_exact(LANES)
+        .zip(cos.chunks_exact(LANES))
+        .enumerate()
+    {
+        let mut cur = [0.0; LANES];
+        let mut two_cos = [0.0; LANES];
+        for l in 0..LANES {
+            cur[l] = s4[l];
+            two_cos[l] = 2.0 * c4[l];
+        }
+        let mut prev = [0.0; LANES];
+        for (j, &dj) in scale.iter().enumerate() {
+            let o = j * stride + c * LANES;
+            let (ph, ps) = (&mut phi[o..o + LANES], &mut psi[o..o + LANES]);
+            let dj = dj * amp;
+            for l in 0..LANES {
+                ph[l] = amp * cur[l];
+                ps[l] = dj * cur[l];
+                let next = two_cos[l] * cur[l] - prev[l];
+                prev[l] = cur[l];
+                cur[l] = next;
+            }
         }
     }
 }
@@ -186,8 +198,7 @@ mod tests {
         let (sin, cos): (Vec<f64>, Vec<f64>) = theta.iter().map(|t: &f64| t.sin_cos()).unzip();
         let scale = [2.0, 0.5, 3.0, 1.5, 0.25];
         let (mut phi, mut psi) = (vec![0.0; 20], vec![0.0; 20]);
-        let mut work = vec![0.0; 8];
-        sine_series(&mut phi, &mut psi, &scale, 0.7, (&sin, &cos), &mut work);
+        sine_series(&mut phi, &mut psi, 4, &scale, 0.7, (&sin, &cos));
         for j in 0..5 {
             for l in 0..4 {
                 let want = 0.7 * ((j + 1) as f64 * theta[l]).sin();
