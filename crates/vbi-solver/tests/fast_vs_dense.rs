@@ -128,17 +128,23 @@ fn one_step_difference(sys: &CoupledSystem) -> f64 {
     worst
 }
 
-#[test]
-fn agree_for_nine_tyres_listed_out_of_driving_order() {
-    // The B-double (9 tyres over 25 m) stands on up to three of these short spans at once, so
-    // the contact system has several groups and more than two chunks of lanes; its contacts
-    // are reversed and interleaved so the stepper's internal driving order differs from theirs.
+/// The B-double with its contacts reversed and interleaved.
+fn shuffled_b_double() -> LinearVehicle {
     let mut v = vbi_solver::cli::load_linear_vehicle("b-double", Some(StaticLoads::Given))
         .expect("built-in vehicle");
     let n = v.contacts.len();
     v.contacts = (0..n)
         .map(|k| v.contacts[if k % 2 == 0 { n - 1 - k / 2 } else { k / 2 }].clone())
         .collect();
+    v
+}
+
+#[test]
+fn agree_for_nine_tyres_listed_out_of_driving_order() {
+    // The B-double (9 tyres over 25 m) stands on up to three of these short spans at once, so
+    // the contact system has several groups and more than two chunks of lanes; its contacts
+    // are reversed and interleaved so the stepper's internal driving order differs from theirs.
+    let v = shuffled_b_double();
     // Over the whole run the two round-offs drift apart like a random walk (1.9e-9 on the
     // tractor pitch after 6,000 steps, the same with the earlier unpadded kernel), so compare
     // single steps from one state: two factorizations of the same equations agree to the
@@ -190,4 +196,29 @@ fn agree_for_tyres_under_a_rigid_body() {
         contacts,
     };
     compare(&system_with(v), Newmark::default());
+}
+
+#[test]
+fn avx2_and_portable_builds_of_the_step_are_bit_identical() {
+    // Same operations in the same order (no fused multiply-add, no reassociation), only the
+    // register width differs; on a CPU without AVX2 both runs take the portable build. Nine
+    // tyres in three chunks of lanes over up to three spans.
+    let sys = system_with(shuffled_b_double());
+    let dt = 5.0e-4;
+    let mut wide = FastStepper::new(&sys, Newmark::default(), dt).unwrap();
+    let mut portable = FastStepper::new(&sys, Newmark::default(), dt)
+        .unwrap()
+        .portable();
+    for _ in 0..(sys.duration() / dt).ceil() as usize {
+        wide.step().unwrap();
+        portable.step().unwrap();
+        let (a, b) = (wide.state(), portable.state());
+        assert!(a.u.iter().zip(b.u).all(|(x, y)| x.to_bits() == y.to_bits()));
+        assert!(
+            a.contact_forces
+                .iter()
+                .zip(b.contact_forces)
+                .all(|(x, y)| x.to_bits() == y.to_bits())
+        );
+    }
 }

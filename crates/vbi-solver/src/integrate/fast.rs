@@ -272,6 +272,13 @@ impl<'s> FastStepper<'s> {
         self.sys
     }
 
+    /// Run the portable build of the step even where the CPU has AVX2. The two builds give
+    /// bit-identical results (a test checks it); this is for that comparison and for timing.
+    pub fn portable(mut self) -> Self {
+        self.wide = false;
+        self
+    }
+
     /// Continue from `state`, taken from a run of a system with the same vehicle and time step
     /// whose first spans equal this system's (e.g. a longer viaduct, before any tyre has left
     /// the spans this system has): time, step, vehicle and modal displacements, velocities,
