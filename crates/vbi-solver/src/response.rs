@@ -117,43 +117,40 @@ impl MidspanProbes {
         let o = self.offs[k];
         let m = p.phi.len();
         let (eta, etd, eta_dd) = (&state.u[o..o + m], &state.v[o..o + m], &state.a[o..o + m]);
-        let mut acc = 0.0;
-        for j in 0..m {
-            acc += p.phi[j] * eta_dd[j];
-        }
-        let (moment, deflection) = match self.method {
+        // One pass over the modes, each sum with its own accumulator (no bounds checks).
+        let (mut acc, mut mo, mut de) = (0.0, 0.0, 0.0);
+        match self.method {
             StaticMethod::Modal => {
-                let (mut mo, mut de) = (0.0, 0.0);
-                for j in 0..m {
-                    mo += p.mfac[j] * eta[j];
-                    de += p.phi[j] * eta[j];
+                for (((phi, mf), e), a) in p.phi.iter().zip(&p.mfac).zip(eta).zip(eta_dd) {
+                    acc += phi * a;
+                    mo += mf * e;
+                    de += phi * e;
                 }
-                (mo, de)
             }
             StaticMethod::Exact => {
-                let (mut mo, mut de) = (0.0, 0.0);
-                for j in 0..m {
-                    let inert = eta_dd[j] + p.twozw[j] * etd[j];
-                    mo += p.corr[j] * inert;
-                    de -= p.phi[j] * inert * p.inv_w2[j];
+                let modes = p.phi.iter().zip(&p.corr).zip(&p.twozw).zip(&p.inv_w2);
+                for ((((phi, corr), tzw), iw2), (v, a)) in modes.zip(etd.iter().zip(eta_dd)) {
+                    let inert = a + tzw * v;
+                    acc += phi * a;
+                    mo += corr * inert;
+                    de -= phi * inert * iw2;
                 }
-                for (i, &s) in state.contact_span.iter().enumerate() {
+                let tyres = state.contact_span.iter().zip(state.contact_x);
+                for ((&s, &x), &f) in tyres.zip(state.contact_forces) {
                     if s == k {
-                        let a = state.contact_x[i] - p.start;
-                        let f = state.contact_forces[i];
                         // Midspan influence lines (formulas.md) with b = min(a, L - a):
                         // M = b/2, w = b (3 L^2 - 4 b^2) / (48 EI); no division per step.
+                        let a = x - p.start;
                         let b = a.min(p.l - a).max(0.0);
                         mo += f * 0.5 * b;
                         de -= f * b * (3.0 * p.l * p.l - 4.0 * b * b) * p.inv_48ei;
                     }
                 }
-                (mo, de)
             }
-        };
+        }
         Midspan {
-            moment,
-            deflection,
+            moment: mo,
+            deflection: de,
             acceleration: acc,
         }
     }
@@ -410,15 +407,21 @@ pub fn run(
                 .collect(),
         }
     });
-    let record = |st: &State<'_>,
-                  max_m: &mut [f64],
-                  max_y: &mut [f64],
-                  max_a: &mut [f64],
-                  hist: &mut Option<History>| {
+    // An inactive span (not reached, or retired) records zeros; without histories one record
+    // of them is enough, so such a span costs nothing after its first.
+    let mut zeros_recorded = vec![false; ns];
+    let mut record = |st: &State<'_>,
+                      max_m: &mut [f64],
+                      max_y: &mut [f64],
+                      max_a: &mut [f64],
+                      hist: &mut Option<History>| {
         for k in 0..ns {
             let r = if st.span_active[k] {
                 probes.eval(k, st)
+            } else if hist.is_none() && zeros_recorded[k] {
+                continue;
             } else {
+                zeros_recorded[k] = true;
                 Midspan::default()
             };
             max_m[k] = max_m[k].max(r.moment);

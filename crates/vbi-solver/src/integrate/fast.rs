@@ -633,8 +633,8 @@ impl FastStepper<'_> {
             add_combination(&mut rhs[l.clone()], ph, ntp, &gb[gr.off..gr.off + gr.modes]);
             let col = &mut col[..gr.modes];
             for i in gr.first..gr.end {
-                for (c, row) in col.iter_mut().zip(ph.chunks(ntp)) {
-                    *c = row[i - l.start];
+                for (j, c) in col.iter_mut().enumerate() {
+                    *c = ph[j * ntp + i - l.start];
                 }
                 add_combination(
                     &mut e[i * ntp + l.start..i * ntp + padded(i + 1)],
