@@ -19,10 +19,9 @@ use std::ops::Range;
 
 use nalgebra::DMatrix;
 
+use super::cholesky;
 use super::lanes::{LANES, add_combination, padded, sine_series, sub_products};
-use super::{
-    Common, Consts, IntegrationError, Newmark, OFF_BRIDGE, State, Stepper, cholesky_solve,
-};
+use super::{Common, Consts, IntegrationError, Newmark, OFF_BRIDGE, State, Stepper};
 use crate::coupling::CoupledSystem;
 
 /// Marker of a coupling row that is not a unit vector.
@@ -644,7 +643,7 @@ impl FastStepper<'_> {
                 );
             }
         }
-        if !cholesky_solve(e, ntp, rhs, nt) {
+        if !cholesky::solve(e, ntp, rhs, nt) {
             return Err(IntegrationError::NotPositiveDefinite { time: t1 });
         }
         let p: &[f64] = rhs;
