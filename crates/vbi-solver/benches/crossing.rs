@@ -6,7 +6,7 @@ use kane_core::StaticLoads;
 use kane_core::numeric::LinearVehicle;
 use vbi_solver::coupling::CoupledSystem;
 use vbi_solver::integrate::{DenseStepper, FastStepper, Newmark, Stepper};
-use vbi_solver::response::{CrossingOptions, cross};
+use vbi_solver::response::{CrossingOptions, cross, run};
 use vbi_solver::scenario::Scenario;
 
 fn main() {
@@ -46,6 +46,21 @@ fn sa5_one_span_80kmh(b: divan::Bencher) {
 fn bdouble_15_spans_100kmh(b: divan::Bencher) {
     let sys = system("b-double", 15, 100.0);
     b.bench(|| cross(divan::black_box(&sys), &opts()).unwrap().max_daf());
+}
+
+/// The same crossing with the portable build of the step (no AVX2), for the gain of the
+/// AVX2 build (bit-identical results).
+#[divan::bench(sample_count = 20)]
+fn bdouble_15_spans_100kmh_portable(b: divan::Bencher) {
+    let sys = system("b-double", 15, 100.0);
+    b.bench(|| {
+        let mut st = FastStepper::new(&sys, Newmark::default(), 1.0e-3)
+            .unwrap()
+            .portable();
+        run(divan::black_box(&sys), &mut st, &opts())
+            .unwrap()
+            .max_daf()
+    });
 }
 
 /// The B-double stepping loop alone over 15 spans (no recovery, no static peaks).

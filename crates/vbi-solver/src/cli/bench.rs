@@ -1,5 +1,7 @@
 //! `vbi bench derive`: how long Kane's method takes, and how the cost grows with the number of
-//! trailers. Timings are medians of repeated runs in this process, so compare rows of one run.
+//! trailers. `vbi bench crossing`: the issue's two crossing targets with both builds of the
+//! step. Timings are medians (and minima) of repeated runs in this process, so compare rows of
+//! one run; the divan benchmarks (`cargo bench -p vbi-solver`) are the reference.
 
 use std::io::Write;
 use std::time::{Duration, Instant};
@@ -19,24 +21,100 @@ pub(crate) enum BenchCommand {
         #[arg(long, default_value_t = 5)]
         repeat: usize,
     },
+    /// Whole crossings at dt 1 ms: SA5 over one 28 m span at 80 km/h (target 2 ms) and the
+    /// B-double over 15 spans at 100 km/h (target 20 ms), with the AVX2 and portable builds.
+    Crossing {
+        /// Repetitions per case (median and fastest are reported).
+        #[arg(long, default_value_t = 30)]
+        repeat: usize,
+    },
 }
 
-/// Median wall time of `repeat` runs of `f`.
-fn median_time(repeat: usize, mut f: impl FnMut()) -> Duration {
-    let mut times: Vec<Duration> = (0..repeat.max(1))
+/// Median and fastest wall time of `repeat` runs of `f`.
+fn times(repeat: usize, mut f: impl FnMut()) -> (Duration, Duration) {
+    let mut t: Vec<Duration> = (0..repeat.max(1))
         .map(|_| {
-            let t = Instant::now();
+            let s = Instant::now();
             f();
-            t.elapsed()
+            s.elapsed()
         })
         .collect();
-    times.sort();
-    times[times.len() / 2]
+    t.sort();
+    (t[t.len() / 2], t[0])
+}
+
+fn crossing(repeat: usize, out: &mut impl Write) -> Result<(), CliError> {
+    use crate::integrate::{FastStepper, Newmark};
+    use crate::response::{CrossingOptions, run};
+    use crate::scenario::Scenario;
+    let opts = CrossingOptions {
+        dt: Some(1.0e-3),
+        ..Default::default()
+    };
+    writeln!(
+        out,
+        "{:<34} {:>8} {:>8} {:>12} {:>12} {:>10} {:>8}",
+        "case", "build", "steps", "median (ms)", "fastest (ms)", "per step", "target"
+    )?;
+    for (vehicle, spans, kmh, target_ms) in [("sa5", 1, 80.0, 2.0), ("b-double", 15, 100.0, 20.0)] {
+        let s = Scenario {
+            vehicle: vehicle.into(),
+            spans,
+            speed_kmh: kmh,
+            ..Scenario::default()
+        };
+        let sys = s
+            .system(super::load_linear_vehicle(
+                vehicle,
+                Some(kane_core::StaticLoads::Given),
+            )?)
+            .map_err(|e| CliError::Input(e.to_string()))?;
+        for portable in [false, true] {
+            let mut steps = 0;
+            let mut failed = None;
+            let (median, fastest) = times(repeat, || {
+                let st = FastStepper::new(&sys, Newmark::default(), 1.0e-3);
+                let r = st.and_then(|st| {
+                    let mut st = if portable { st.portable() } else { st };
+                    run(&sys, &mut st, &opts)
+                });
+                match r {
+                    Ok(c) => steps = c.steps,
+                    Err(e) => failed = Some(e),
+                }
+            });
+            if let Some(e) = failed {
+                return Err(CliError::Input(e.to_string()));
+            }
+            let ms = median.as_secs_f64() * 1e3;
+            writeln!(
+                out,
+                "{:<34} {:>8} {:>8} {:>12.2} {:>12.2} {:>8.2} µs {:>5} {}",
+                format!("{vehicle}, {spans} x 28 m, {kmh} km/h"),
+                if portable { "portable" } else { "AVX2" },
+                steps,
+                ms,
+                fastest.as_secs_f64() * 1e3,
+                ms * 1e3 / steps.max(1) as f64,
+                target_ms,
+                if ms < target_ms { "met" } else { "missed" }
+            )?;
+        }
+    }
+    if !std::arch::is_x86_feature_detected!("avx2") {
+        writeln!(
+            out,
+            "
+(this CPU has no AVX2: both rows ran the portable build)"
+        )?;
+    }
+    Ok(())
 }
 
 pub(crate) fn run(cmd: BenchCommand) -> Result<(), CliError> {
     let mut out = std::io::stdout().lock();
     match cmd {
+        BenchCommand::Crossing { repeat } => crossing(repeat, &mut out)?,
         BenchCommand::Derive {
             max_trailers,
             repeat,
@@ -56,7 +134,7 @@ pub(crate) fn run(cmd: BenchCommand) -> Result<(), CliError> {
             let mut points = Vec::new();
             for (name, v) in &cases {
                 let mut last = None;
-                let t = median_time(repeat, || {
+                let (t, _) = times(repeat, || {
                     last = Some(kane_core::derive(v));
                 });
                 let d = last

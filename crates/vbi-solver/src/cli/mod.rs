@@ -22,7 +22,7 @@ enum Command {
     /// Inspect vehicle models: list, matrices, frequencies.
     #[command(subcommand)]
     Vehicle(vehicle::VehicleCommand),
-    /// Benchmarks: `vbi bench derive`.
+    /// Benchmarks: `vbi bench derive`, `vbi bench crossing`.
     #[command(subcommand)]
     Bench(bench::BenchCommand),
     /// Drive a vehicle over a viaduct: DAF per span and VAF.

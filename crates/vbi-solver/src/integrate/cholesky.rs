@@ -4,7 +4,7 @@
 /// `stride` apart, and only its lower triangle is read; `b` is overwritten with `x` and `A`'s
 /// contents are unspecified afterwards. Returns false when `A` is not positive definite.
 /// Sizes up to 16 (the tyre counts of real vehicles) run a copy monomorphized for their size,
-/// whose loops the compiler unrolls completely; larger ones a general loop.
+/// on a fixed-size array whose loops have constant bounds; larger ones a general loop.
 pub fn solve(a: &mut [f64], stride: usize, b: &mut [f64], n: usize) -> bool {
     macro_rules! by_size {
         ($($k:literal)*) => {

@@ -17,11 +17,16 @@
 //!   where `p` are the incremental tyre forces and `f_v`, `f_b` the Newmark right-hand sides.
 //!   `A^-1 + G^T K0^-1 G` and `K0^-1` are precomputed; per step the cost is `O(n_v^2 + T^2 m +
 //!   T^3 + N m)` flops and no allocation. Spans not under a tyre evolve as free diagonal modal
-//!   oscillators; spans not yet reached are skipped (exactly at rest).
+//!   oscillators; spans not yet reached are skipped (exactly at rest). The kernels work on
+//!   tyre vectors padded to whole chunks of four lanes (`lanes`), so their inner loops are
+//!   fixed-width and vectorize; where the CPU has AVX2 the step runs a build for it, with
+//!   bit-identical results (see `fast`).
 //! - [`DenseStepper`]: the plain reference. Assembles the whole coupled `(M, C, K, F)` with
 //!   faer every step and factors the full effective stiffness: `O((n_v + N m)^3)` per step.
 //!
-//! Both advance the same unknowns `u = [q; eta_1; ...; eta_N]` and agree to round-off.
+//! Both advance the same unknowns `u = [q; eta_1; ...; eta_N]` and agree to round-off: a
+//! single step from the same state to 1e-11 and whole histories to 1e-9 (tests
+//! `fast_vs_dense`).
 
 // The kernels index several parallel arrays with one loop variable; iterator chains would
 // hide the algebra.
