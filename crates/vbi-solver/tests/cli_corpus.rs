@@ -230,3 +230,25 @@ fn export_writes_files_and_lists_them_on_stdout() {
     assert!(m.contains("M = [") && m.contains("contacts = ["));
     let _ = std::fs::remove_dir_all(&tmp);
 }
+
+#[test]
+fn bench_crossing_runs_both_targets_with_both_builds() {
+    // One repetition: the two whole crossings of the targets (SA5 over one span,
+    // 1,863 steps; B-double over 15 spans, 15,936 steps at dt 1 ms), each with both builds.
+    let out = vbi(
+        &["bench", "crossing", "--repeat", "1"],
+        &std::env::temp_dir(),
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8_lossy(&out.stdout);
+    let rows: Vec<&str> = text.lines().filter(|l| l.contains(" km/h ")).collect();
+    assert_eq!(rows.len(), 4, "{text}");
+    for (row, steps) in rows.iter().zip(["1863", "1863", "15936", "15936"]) {
+        assert!(row.split_whitespace().any(|w| w == steps), "{row}");
+        assert!(row.ends_with(" met") || row.ends_with(" missed"), "{row}");
+    }
+}
