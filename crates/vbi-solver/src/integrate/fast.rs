@@ -198,6 +198,8 @@ impl<'s> FastStepper<'s> {
             .map(|s| s.modes())
             .max()
             .unwrap_or(0);
+        // At most one group per tyre and per span.
+        let slots = nt.min(sys.viaduct.len());
         let phase =
             |s: &crate::bridge::SpanModel| std::f64::consts::PI * sys.speed * dt / s.length();
         let per_tyre = |f: fn(&kane_core::numeric::Contact) -> f64| -> Vec<f64> {
@@ -242,9 +244,9 @@ impl<'s> FastStepper<'s> {
             cs: vec![0.0; ntp],
             tspan: vec![OFF_BRIDGE; nt],
             retired: vec![false; sys.viaduct.len()],
-            groups: Vec::with_capacity(nt),
-            phi: vec![0.0; nt * maxm * ntp],
-            psi: vec![0.0; nt * maxm * ntp],
+            groups: Vec::with_capacity(slots),
+            phi: vec![0.0; slots * maxm * ntp],
+            psi: vec![0.0; slots * maxm * ntp],
             start: vec![0.0; ntp],
             r: vec![0.0; nt],
             rd: vec![0.0; nt],
