@@ -28,6 +28,7 @@ pub mod plot;
 pub mod profile;
 pub mod reproduce;
 pub mod response;
+mod ron_input;
 pub mod scenario;
 pub mod study;
 pub mod sweep;

@@ -163,7 +163,7 @@ fn positive(name: &'static str, v: f64) -> Result<(), ScenarioError> {
 impl Scenario {
     /// Parse RON text (missing fields take the defaults).
     pub fn from_ron(text: &str) -> Result<Scenario, ScenarioError> {
-        ron::from_str(text).map_err(|e| ScenarioError::Parse(e.to_string()))
+        crate::ron_input::parse(text).map_err(ScenarioError::Parse)
     }
 
     /// Pretty RON text.

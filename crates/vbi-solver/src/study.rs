@@ -181,7 +181,7 @@ pub fn parse_roughness_axis(text: &str) -> Result<Vec<Option<IsoClass>>, String>
 impl Study {
     /// Parse RON text (missing fields take the defaults).
     pub fn from_ron(text: &str) -> Result<Study, StudyError> {
-        ron::from_str(text).map_err(|e| StudyError::Parse(e.to_string()))
+        crate::ron_input::parse(text).map_err(StudyError::Parse)
     }
 
     /// Pretty RON text.
