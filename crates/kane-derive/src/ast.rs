@@ -14,6 +14,7 @@ pub mod kw {
     syn::custom_keyword!(axle);
     syn::custom_keyword!(hitch);
     syn::custom_keyword!(params);
+    syn::custom_keyword!(axle_defaults);
     syn::custom_keyword!(on);
     syn::custom_keyword!(at);
 }
@@ -79,17 +80,28 @@ pub enum Item {
     Field(Field),
     /// `params { /// doc  name: value, ... }`
     Params(Vec<ParamDecl>),
+    /// `axle_defaults { role { fields }, ... }`: fields an axle of that role takes when it
+    /// does not give them itself.
+    AxleDefaults(Vec<RoleDefaults>),
     /// `unit name (on front.hitch at x)? { ... }`
     Unit(UnitDecl),
 }
 
+/// `role { fields }` in `axle_defaults`.
+pub struct RoleDefaults {
+    pub role: Ident,
+    pub fields: Vec<Field>,
+}
+
 /// `key: value`
+#[derive(Clone)]
 pub struct Field {
     pub key: Ident,
     pub value: FieldValue,
 }
 
 /// The right-hand side of a field.
+#[derive(Clone)]
 pub enum FieldValue {
     Str(LitStr),
     Value(Value),
@@ -303,6 +315,27 @@ impl Parse for Input {
                     separator(&inner, false)?;
                 }
                 items.push(Item::Params(list));
+                separator(&body, true)?;
+            } else if body.peek(kw::axle_defaults) && body.peek2(syn::token::Brace) {
+                // Doc comments on the block document the declaration and are not stored.
+                let _ = docs;
+                body.parse::<kw::axle_defaults>()?;
+                let inner;
+                braced!(inner in body);
+                let mut list = Vec::new();
+                while !inner.is_empty() {
+                    let role: Ident = inner.parse()?;
+                    let f;
+                    braced!(f in inner);
+                    let mut fields = Vec::new();
+                    while !f.is_empty() {
+                        fields.push(f.parse()?);
+                        separator(&f, false)?;
+                    }
+                    list.push(RoleDefaults { role, fields });
+                    separator(&inner, true)?;
+                }
+                items.push(Item::AxleDefaults(list));
                 separator(&body, true)?;
             } else if body.peek(kw::unit) && body.peek2(Ident) {
                 body.parse::<kw::unit>()?;

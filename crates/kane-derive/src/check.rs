@@ -12,7 +12,7 @@ use kane_core::model::{
 use proc_macro2::Span;
 use syn::Ident;
 
-use crate::ast::{AxleDecl, Field, FieldValue, Input, Item, UnitDecl, Value};
+use crate::ast::{AxleDecl, Field, FieldValue, Input, Item, RoleDefaults, UnitDecl, Value};
 use crate::ctxt::Ctxt;
 
 /// A declaration that passed every check.
@@ -28,6 +28,7 @@ pub struct Checked {
 const TOP_FIELDS: &[&str] = &["name", "source", "gravity", "static_loads"];
 const UNIT_FIELDS: &[&str] = &["mass", "pitch_inertia"];
 const AXLE_FIELDS: &[&str] = &["mass", "k_s", "c_s", "k_t", "c_t", "load_kg"];
+const ROLES: &[&str] = &["steer", "drive", "trailer"];
 
 /// Fields of one block, by key, with duplicates and unknown keys reported.
 fn fields<'a>(
@@ -192,13 +193,7 @@ pub fn check(input: &Input) -> Result<Checked, Ctxt> {
         .items
         .iter()
         .filter_map(|i| match i {
-            Item::Field(f) => Some(Field {
-                key: f.key.clone(),
-                value: match &f.value {
-                    FieldValue::Str(s) => FieldValue::Str(s.clone()),
-                    FieldValue::Value(v) => FieldValue::Value(v.clone()),
-                },
-            }),
+            Item::Field(f) => Some(f.clone()),
             _ => None,
         })
         .collect();
@@ -468,12 +463,25 @@ pub fn check(input: &Input) -> Result<Checked, Ctxt> {
         );
     }
 
-    // Axles.
+    // Axles, with the defaults of their roles.
+    let defaults = axle_defaults(&mut l.cx, input);
+    for (role, (span, _)) in &defaults {
+        let used = units
+            .iter()
+            .flat_map(|u| &u.axles)
+            .any(|a| a.role.as_ref().is_some_and(|r| r == role));
+        if !used {
+            l.cx.error(
+                *span,
+                format!("axle defaults for `{role}`, but no axle has the role `{role}`"),
+            );
+        }
+    }
     let mut m_axles = Vec::new();
     let mut loads = BTreeMap::new();
     for u in &units {
         for a in &u.axles {
-            if let Some(ax) = axle(&mut l, u, a, &mut loads) {
+            if let Some(ax) = axle(&mut l, u, a, &defaults, &mut loads) {
                 m_axles.push(ax);
             }
         }
@@ -572,10 +580,58 @@ pub fn check(input: &Input) -> Result<Checked, Ctxt> {
     })
 }
 
+/// The `axle_defaults` block: per role, its fields (unknown, duplicate and misplaced entries
+/// reported here, once), and the span of the role's name.
+fn axle_defaults(cx: &mut Ctxt, input: &Input) -> BTreeMap<String, (Span, Vec<Field>)> {
+    let mut out: BTreeMap<String, (Span, Vec<Field>)> = BTreeMap::new();
+    let blocks: Vec<&Vec<RoleDefaults>> = input
+        .items
+        .iter()
+        .filter_map(|i| match i {
+            Item::AxleDefaults(list) => Some(list),
+            _ => None,
+        })
+        .collect();
+    if blocks.len() > 1 {
+        cx.error(
+            input.ident.span(),
+            "declare all axle defaults in one `axle_defaults { ... }` block",
+        );
+    }
+    for d in blocks.into_iter().flatten() {
+        let role = d.role.to_string();
+        if !ROLES.contains(&role.as_str()) {
+            let hint = did_you_mean(&role, ROLES.iter().copied());
+            cx.error(
+                d.role.span(),
+                format!("unknown axle role `{role}`{hint} in `axle_defaults` (expected `steer`, `drive` or `trailer`)"),
+            );
+            continue;
+        }
+        if out.contains_key(&role) {
+            cx.error(
+                d.role.span(),
+                format!("duplicate axle defaults for `{role}`"),
+            );
+            continue;
+        }
+        let valid = fields(
+            cx,
+            &d.fields,
+            AXLE_FIELDS,
+            &format!("the axle defaults for `{role}`"),
+        );
+        let valid: Vec<Field> = valid.into_values().cloned().collect();
+        out.insert(role, (d.role.span(), valid));
+    }
+    out
+}
+
 fn axle(
     l: &mut Lower<'_>,
     u: &UnitDecl,
     a: &AxleDecl,
+    defaults: &BTreeMap<String, (Span, Vec<Field>)>,
     loads: &mut BTreeMap<String, MValue>,
 ) -> Option<Axle> {
     let what = format!("axle `{}`", a.ident);
@@ -604,7 +660,16 @@ fn axle(
             }
         }
     };
-    let f = fields(&mut l.cx, &a.fields, AXLE_FIELDS, &what);
+    // The axle's own fields, then the defaults of its role for the keys it does not give.
+    let mut own = a.fields.clone();
+    if let Some((_, d)) = a.role.as_ref().and_then(|r| defaults.get(&r.to_string())) {
+        own.extend(
+            d.iter()
+                .filter(|df| !a.fields.iter().any(|f| f.key == df.key))
+                .cloned(),
+        );
+    }
+    let f = fields(&mut l.cx, &own, AXLE_FIELDS, &what);
     let mut get = |key: &str, desc: &str, rule: Rule| {
         f.get(key)
             .map(|fl| l.field_value(fl, &format!("the {desc} of {what}"), rule))
@@ -679,6 +744,11 @@ fn mentioned(input: &Input) -> std::collections::BTreeSet<String> {
         match item {
             Item::Field(f) => field(f, &mut value),
             Item::Params(_) => {}
+            Item::AxleDefaults(list) => {
+                for d in list {
+                    d.fields.iter().for_each(|f| field(f, &mut value));
+                }
+            }
             Item::Unit(u) => {
                 if let Some(on) = &u.on {
                     value(&on.at);

@@ -23,6 +23,9 @@
 //!             k_s: 400000.0,
 //!             ...
 //!         }
+//!         axle_defaults {                 // optional: fields an axle of a role takes
+//!             trailer { mass: 750.0, k_s: 1.0e6, k_t: 3.5e6 },   // unless it gives them
+//!         }
 //!         unit tractor {                  // the lead unit: the one no hitch tows
 //!             mass: 6550.0,               // kg, required
 //!             pitch_inertia: 6604.0,      // kg m^2; omit to lock the pitch (bounce only)
@@ -38,7 +41,10 @@
 //! }
 //! ```
 //!
-//! Every number may be a literal or the name of a declared parameter.
+//! Every number may be a literal or the name of a declared parameter. An axle whose role has
+//! `axle_defaults` takes every field of them that it does not give itself, so a tri-axle group
+//! reads `axle rear_1 at -1.705 (trailer) { load_kg: 6397.0 }`; defaults for a role no axle
+//! has are an error, like unused parameters.
 //!
 //! # Example
 //!

@@ -35,3 +35,37 @@ fn the_baseline_compiles_and_is_consistent() {
     // No axle loads were given, so the given choice is refused.
     assert!(Semi::linear_with(&p, kane_core::StaticLoads::Given).is_err());
 }
+
+kane_derive::vehicle! {
+    /// The baseline with its axle fields given by role, and one axle overriding a default.
+    pub SemiByRole {
+        source: "illustrative",
+        axle_defaults {
+            steer { mass: 700.0, k_s: 4.0e5, k_t: 1.75e6 },
+            drive { mass: 1100.0, k_s: 1.0e6, k_t: 3.5e6 },
+            trailer { mass: 700.0, k_s: 1.0e6, k_t: 3.5e6 },
+        }
+        unit tractor {
+            mass: 6000.0, pitch_inertia: 6000.0,
+            hitch fifth_wheel at -2.5,
+            axle steer at 1.5 (steer),
+            axle drive at -1.7 (drive),
+        }
+        unit trailer on tractor.fifth_wheel at 5.0 {
+            mass: 20000.0, pitch_inertia: 30000.0,
+            axle trailer_1 at -3.0 (trailer) { mass: 750.0 },
+        }
+    }
+}
+
+#[test]
+fn axle_defaults_give_the_same_model_as_explicit_fields() {
+    // Field by field the same declaration as `Semi` once the defaults are filled in (the
+    // trailer axle's own `mass` overrides its role's 700 kg), so the matrices are identical.
+    let (a, b) = (Semi::model(), SemiByRole::model());
+    assert_eq!(a.axles, b.axles);
+    let (p, q) = (SemiParams::default(), SemiByRoleParams::default());
+    assert_eq!(Semi::mass(&p), SemiByRole::mass(&q));
+    assert_eq!(Semi::stiffness(&p), SemiByRole::stiffness(&q));
+    assert_eq!(Semi::damping(&p), SemiByRole::damping(&q));
+}

@@ -50,28 +50,34 @@ vehicle! {
             /// Trailer axle mass, kg (Table 2).
             m_trailer: 750.0,
         }
+        /// Table 2, by axle role.
+        axle_defaults {
+            steer { mass: m_steer, k_s: k_s_steer, c_s: c_s_steer, k_t: k_t_steer, c_t: c_t },
+            drive { mass: m_drive, k_s: k_s_drive, c_s: c_s_drive, k_t: k_t_drive, c_t: c_t },
+            trailer { mass: m_trailer, k_s: k_s_trailer, c_s: c_s_trailer, k_t: k_t_trailer, c_t: c_t },
+        }
         /// Tractor A: M_A, I_A, r_1, L_A^1..3.
         unit tractor {
             mass: 6550.0, pitch_inertia: 6604.0,
             hitch fifth_wheel_1 at -2.427,
-            axle steer at 1.523 (steer) { mass: m_steer, k_s: k_s_steer, c_s: c_s_steer, k_t: k_t_steer, c_t: c_t, load_kg: 5664.0 },
-            axle drive_1 at -1.727 (drive) { mass: m_drive, k_s: k_s_drive, c_s: c_s_drive, k_t: k_t_drive, c_t: c_t, load_kg: 7714.0 },
-            axle drive_2 at -3.127 (drive) { mass: m_drive, k_s: k_s_drive, c_s: c_s_drive, k_t: k_t_drive, c_t: c_t, load_kg: 7714.0 },
+            axle steer at 1.523 (steer) { load_kg: 5664.0 },
+            axle drive_1 at -1.727 (drive) { load_kg: 7714.0 },
+            axle drive_2 at -3.127 (drive) { load_kg: 7714.0 },
         }
         /// Lead trailer B: s_2, M_B, I_B, r_2, L_B^1..3.
         unit lead_trailer on tractor.fifth_wheel_1 at 5.369 {
             mass: 18397.0, pitch_inertia: 10488.0,
             hitch fifth_wheel_2 at -2.931,
-            axle lead_1 at -1.531 (trailer) { mass: m_trailer, k_s: k_s_trailer, c_s: c_s_trailer, k_t: k_t_trailer, c_t: c_t, load_kg: 6479.0 },
-            axle lead_2 at -2.931 (trailer) { mass: m_trailer, k_s: k_s_trailer, c_s: c_s_trailer, k_t: k_t_trailer, c_t: c_t, load_kg: 6479.0 },
-            axle lead_3 at -4.331 (trailer) { mass: m_trailer, k_s: k_s_trailer, c_s: c_s_trailer, k_t: k_t_trailer, c_t: c_t, load_kg: 6479.0 },
+            axle lead_1 at -1.531 (trailer) { load_kg: 6479.0 },
+            axle lead_2 at -2.931 (trailer) { load_kg: 6479.0 },
+            axle lead_3 at -4.331 (trailer) { load_kg: 6479.0 },
         }
         /// Rear trailer C: s_3, M_C, I_C, L_C^1..3.
         unit rear_trailer on lead_trailer.fifth_wheel_2 at 5.895 {
             mass: 27375.0, pitch_inertia: 15488.0,
-            axle rear_1 at -1.705 (trailer) { mass: m_trailer, k_s: k_s_trailer, c_s: c_s_trailer, k_t: k_t_trailer, c_t: c_t, load_kg: 6397.0 },
-            axle rear_2 at -3.105 (trailer) { mass: m_trailer, k_s: k_s_trailer, c_s: c_s_trailer, k_t: k_t_trailer, c_t: c_t, load_kg: 6397.0 },
-            axle rear_3 at -4.505 (trailer) { mass: m_trailer, k_s: k_s_trailer, c_s: c_s_trailer, k_t: k_t_trailer, c_t: c_t, load_kg: 6397.0 },
+            axle rear_1 at -1.705 (trailer) { load_kg: 6397.0 },
+            axle rear_2 at -3.105 (trailer) { load_kg: 6397.0 },
+            axle rear_3 at -4.505 (trailer) { load_kg: 6397.0 },
         }
     }
 }
@@ -112,18 +118,24 @@ vehicle! {
             /// Trailer axle mass, kg (Table 2).
             m_trailer: 750.0,
         }
+        /// Table 2, by axle role.
+        axle_defaults {
+            steer { mass: m_steer, k_s: k_s_steer, c_s: c_s_steer, k_t: k_t_steer, c_t: c_t },
+            drive { mass: m_drive, k_s: k_s_drive, c_s: c_s_drive, k_t: k_t_drive, c_t: c_t },
+            trailer { mass: m_trailer, k_s: k_s_trailer, c_s: c_s_trailer, k_t: k_t_trailer, c_t: c_t },
+        }
         unit tractor {
             mass: 6420.0, pitch_inertia: 6955.0,
             hitch fifth_wheel at -3.0,
-            axle steer at 1.0 (steer) { mass: m_steer, k_s: k_s_steer, c_s: c_s_steer, k_t: k_t_steer, c_t: c_t, load_kg: 6130.0 },
-            axle drive_1 at -2.3 (drive) { mass: m_drive, k_s: k_s_drive, c_s: c_s_drive, k_t: k_t_drive, c_t: c_t, load_kg: 6715.0 },
-            axle drive_2 at -3.7 (drive) { mass: m_drive, k_s: k_s_drive, c_s: c_s_drive, k_t: k_t_drive, c_t: c_t, load_kg: 6715.0 },
+            axle steer at 1.0 (steer) { load_kg: 6130.0 },
+            axle drive_1 at -2.3 (drive) { load_kg: 6715.0 },
+            axle drive_2 at -3.7 (drive) { load_kg: 6715.0 },
         }
         unit trailer on tractor.fifth_wheel at 5.0 {
             mass: 25374.0, pitch_inertia: 44933.0,
-            axle trailer_1 at -2.7 (trailer) { mass: m_trailer, k_s: k_s_trailer, c_s: c_s_trailer, k_t: k_t_trailer, c_t: c_t, load_kg: 5580.0 },
-            axle trailer_2 at -4.1 (trailer) { mass: m_trailer, k_s: k_s_trailer, c_s: c_s_trailer, k_t: k_t_trailer, c_t: c_t, load_kg: 5580.0 },
-            axle trailer_3 at -5.5 (trailer) { mass: m_trailer, k_s: k_s_trailer, c_s: c_s_trailer, k_t: k_t_trailer, c_t: c_t, load_kg: 5580.0 },
+            axle trailer_1 at -2.7 (trailer) { load_kg: 5580.0 },
+            axle trailer_2 at -4.1 (trailer) { load_kg: 5580.0 },
+            axle trailer_3 at -5.5 (trailer) { load_kg: 5580.0 },
         }
     }
 }
@@ -164,17 +176,23 @@ vehicle! {
             /// Trailer axle mass, kg (Table 2).
             m_trailer: 750.0,
         }
+        /// Table 2, by axle role.
+        axle_defaults {
+            steer { mass: m_steer, k_s: k_s_steer, c_s: c_s_steer, k_t: k_t_steer, c_t: c_t },
+            drive { mass: m_drive, k_s: k_s_drive, c_s: c_s_drive, k_t: k_t_drive, c_t: c_t },
+            trailer { mass: m_trailer, k_s: k_s_trailer, c_s: c_s_trailer, k_t: k_t_trailer, c_t: c_t },
+        }
         unit tractor {
             mass: 4891.0, pitch_inertia: 5955.0,
             hitch fifth_wheel at -2.6,
-            axle steer at 1.0 (steer) { mass: m_steer, k_s: k_s_steer, c_s: c_s_steer, k_t: k_t_steer, c_t: c_t, load_kg: 3846.0 },
-            axle drive at -2.6 (drive) { mass: m_drive, k_s: k_s_drive, c_s: c_s_drive, k_t: k_t_drive, c_t: c_t, load_kg: 8266.0 },
+            axle steer at 1.0 (steer) { load_kg: 3846.0 },
+            axle drive at -2.6 (drive) { load_kg: 8266.0 },
         }
         unit trailer on tractor.fifth_wheel at 5.0 {
             mass: 19759.0, pitch_inertia: 34990.0,
-            axle trailer_1 at -2.0 (trailer) { mass: m_trailer, k_s: k_s_trailer, c_s: c_s_trailer, k_t: k_t_trailer, c_t: c_t, load_kg: 5511.0 },
-            axle trailer_2 at -3.4 (trailer) { mass: m_trailer, k_s: k_s_trailer, c_s: c_s_trailer, k_t: k_t_trailer, c_t: c_t, load_kg: 5511.0 },
-            axle trailer_3 at -4.8 (trailer) { mass: m_trailer, k_s: k_s_trailer, c_s: c_s_trailer, k_t: k_t_trailer, c_t: c_t, load_kg: 5511.0 },
+            axle trailer_1 at -2.0 (trailer) { load_kg: 5511.0 },
+            axle trailer_2 at -3.4 (trailer) { load_kg: 5511.0 },
+            axle trailer_3 at -4.8 (trailer) { load_kg: 5511.0 },
         }
     }
 }

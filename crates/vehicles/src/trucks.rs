@@ -29,11 +29,16 @@ vehicle! {
             /// Drive axle mass, kg (Table 2).
             m_drive: 1100.0,
         }
+        /// Axle fields by role.
+        axle_defaults {
+            steer { mass: m_steer, k_s: k_s_steer, c_s: c_s_steer, k_t: k_t_steer },
+            drive { mass: m_drive, k_s: k_s_drive, c_s: c_s_drive, k_t: k_t_drive },
+        }
         /// Body: 12 t, 5.0 m wheelbase, CG 3.0 m behind the steer axle (illustrative).
         unit body {
             mass: 12000.0, pitch_inertia: 30000.0,
-            axle steer at 3.0 (steer) { mass: m_steer, k_s: k_s_steer, c_s: c_s_steer, k_t: k_t_steer },
-            axle drive at -2.0 (drive) { mass: m_drive, k_s: k_s_drive, c_s: c_s_drive, k_t: k_t_drive },
+            axle steer at 3.0 (steer),
+            axle drive at -2.0 (drive),
         }
     }
 }
@@ -61,13 +66,18 @@ vehicle! {
             /// Drive axle mass, kg (Table 2).
             m_drive: 1100.0,
         }
+        /// Axle fields by role.
+        axle_defaults {
+            steer { mass: m_steer, k_s: k_s_steer, c_s: c_s_steer, k_t: k_t_steer },
+            drive { mass: m_drive, k_s: k_s_drive, c_s: c_s_drive, k_t: k_t_drive },
+        }
         /// Body: 18 t; steer axle 3.5 m ahead of the CG, drive tandem at 1.8 m and 3.2 m behind
         /// (1.4 m spread, as the paper's tractors) (illustrative).
         unit body {
             mass: 18000.0, pitch_inertia: 60000.0,
-            axle steer at 3.5 (steer) { mass: m_steer, k_s: k_s_steer, c_s: c_s_steer, k_t: k_t_steer },
-            axle drive_1 at -1.8 (drive) { mass: m_drive, k_s: k_s_drive, c_s: c_s_drive, k_t: k_t_drive },
-            axle drive_2 at -3.2 (drive) { mass: m_drive, k_s: k_s_drive, c_s: c_s_drive, k_t: k_t_drive },
+            axle steer at 3.5 (steer),
+            axle drive_1 at -1.8 (drive),
+            axle drive_2 at -3.2 (drive),
         }
     }
 }
@@ -107,34 +117,40 @@ vehicle! {
             /// Trailer axle mass, kg (Table 2).
             m_trailer: 750.0,
         }
+        /// Axle fields by role.
+        axle_defaults {
+            steer { mass: m_steer, k_s: k_s_steer, c_s: c_s_steer, k_t: k_t_steer },
+            drive { mass: m_drive, k_s: k_s_drive, c_s: c_s_drive, k_t: k_t_drive },
+            trailer { mass: m_trailer, k_s: k_s_trailer, c_s: c_s_trailer, k_t: k_t_trailer },
+        }
         unit tractor {
             mass: 6420.0, pitch_inertia: 6955.0,
             hitch fifth_wheel at -3.0,
-            axle steer at 1.0 (steer) { mass: m_steer, k_s: k_s_steer, c_s: c_s_steer, k_t: k_t_steer },
-            axle drive_1 at -2.3 (drive) { mass: m_drive, k_s: k_s_drive, c_s: c_s_drive, k_t: k_t_drive },
-            axle drive_2 at -3.7 (drive) { mass: m_drive, k_s: k_s_drive, c_s: c_s_drive, k_t: k_t_drive },
+            axle steer at 1.0 (steer),
+            axle drive_1 at -2.3 (drive),
+            axle drive_2 at -3.7 (drive),
         }
         /// Lead semi-trailer (SA6 trailer) with a drawbar coupling 6.5 m behind its CG (illustrative).
         unit trailer_1 on tractor.fifth_wheel at 5.0 {
             mass: 25374.0, pitch_inertia: 44933.0,
             hitch coupling at -6.5,
-            axle a1 at -2.7 (trailer) { mass: m_trailer, k_s: k_s_trailer, c_s: c_s_trailer, k_t: k_t_trailer },
-            axle a2 at -4.1 (trailer) { mass: m_trailer, k_s: k_s_trailer, c_s: c_s_trailer, k_t: k_t_trailer },
-            axle a3 at -5.5 (trailer) { mass: m_trailer, k_s: k_s_trailer, c_s: c_s_trailer, k_t: k_t_trailer },
+            axle a1 at -2.7 (trailer),
+            axle a2 at -4.1 (trailer),
+            axle a3 at -5.5 (trailer),
         }
         /// Converter dolly: 1.5 t, drawbar eye 3.0 m ahead of its CG, tandem at +-0.65 m (illustrative).
         unit dolly on trailer_1.coupling at 3.0 {
             mass: 1500.0, pitch_inertia: 1200.0,
             hitch dolly_fifth_wheel at 0.0,
-            axle d1 at 0.65 (trailer) { mass: m_trailer, k_s: k_s_trailer, c_s: c_s_trailer, k_t: k_t_trailer },
-            axle d2 at -0.65 (trailer) { mass: m_trailer, k_s: k_s_trailer, c_s: c_s_trailer, k_t: k_t_trailer },
+            axle d1 at 0.65 (trailer),
+            axle d2 at -0.65 (trailer),
         }
         /// Rear semi-trailer (SA6 trailer).
         unit trailer_2 on dolly.dolly_fifth_wheel at 5.0 {
             mass: 25374.0, pitch_inertia: 44933.0,
-            axle b1 at -2.7 (trailer) { mass: m_trailer, k_s: k_s_trailer, c_s: c_s_trailer, k_t: k_t_trailer },
-            axle b2 at -4.1 (trailer) { mass: m_trailer, k_s: k_s_trailer, c_s: c_s_trailer, k_t: k_t_trailer },
-            axle b3 at -5.5 (trailer) { mass: m_trailer, k_s: k_s_trailer, c_s: c_s_trailer, k_t: k_t_trailer },
+            axle b1 at -2.7 (trailer),
+            axle b2 at -4.1 (trailer),
+            axle b3 at -5.5 (trailer),
         }
     }
 }
@@ -176,32 +192,38 @@ vehicle! {
             /// Trailer axle mass, kg (Table 2).
             m_trailer: 750.0,
         }
+        /// Axle fields by role.
+        axle_defaults {
+            steer { mass: m_steer, k_s: k_s_steer, c_s: c_s_steer, k_t: k_t_steer, c_t: c_t },
+            drive { mass: m_drive, k_s: k_s_drive, c_s: c_s_drive, k_t: k_t_drive, c_t: c_t },
+            trailer { mass: m_trailer, k_s: k_s_trailer, c_s: c_s_trailer, k_t: k_t_trailer, c_t: c_t },
+        }
         unit tractor {
             mass: 6550.0, pitch_inertia: 6604.0,
             hitch fifth_wheel_1 at -2.427,
-            axle steer at 1.523 (steer) { mass: m_steer, k_s: k_s_steer, c_s: c_s_steer, k_t: k_t_steer, c_t: c_t },
-            axle drive_1 at -1.727 (drive) { mass: m_drive, k_s: k_s_drive, c_s: c_s_drive, k_t: k_t_drive, c_t: c_t },
-            axle drive_2 at -3.127 (drive) { mass: m_drive, k_s: k_s_drive, c_s: c_s_drive, k_t: k_t_drive, c_t: c_t },
+            axle steer at 1.523 (steer),
+            axle drive_1 at -1.727 (drive),
+            axle drive_2 at -3.127 (drive),
         }
         unit trailer_1 on tractor.fifth_wheel_1 at 5.369 {
             mass: 18397.0, pitch_inertia: 10488.0,
             hitch fifth_wheel_2 at -2.931,
-            axle trailer_1_1 at -1.531 (trailer) { mass: m_trailer, k_s: k_s_trailer, c_s: c_s_trailer, k_t: k_t_trailer, c_t: c_t },
-            axle trailer_1_2 at -2.931 (trailer) { mass: m_trailer, k_s: k_s_trailer, c_s: c_s_trailer, k_t: k_t_trailer, c_t: c_t },
-            axle trailer_1_3 at -4.331 (trailer) { mass: m_trailer, k_s: k_s_trailer, c_s: c_s_trailer, k_t: k_t_trailer, c_t: c_t },
+            axle trailer_1_1 at -1.531 (trailer),
+            axle trailer_1_2 at -2.931 (trailer),
+            axle trailer_1_3 at -4.331 (trailer),
         }
         unit trailer_2 on trailer_1.fifth_wheel_2 at 5.369 {
             mass: 18397.0, pitch_inertia: 10488.0,
             hitch fifth_wheel_3 at -2.931,
-            axle trailer_2_1 at -1.531 (trailer) { mass: m_trailer, k_s: k_s_trailer, c_s: c_s_trailer, k_t: k_t_trailer, c_t: c_t },
-            axle trailer_2_2 at -2.931 (trailer) { mass: m_trailer, k_s: k_s_trailer, c_s: c_s_trailer, k_t: k_t_trailer, c_t: c_t },
-            axle trailer_2_3 at -4.331 (trailer) { mass: m_trailer, k_s: k_s_trailer, c_s: c_s_trailer, k_t: k_t_trailer, c_t: c_t },
+            axle trailer_2_1 at -1.531 (trailer),
+            axle trailer_2_2 at -2.931 (trailer),
+            axle trailer_2_3 at -4.331 (trailer),
         }
         unit trailer_3 on trailer_2.fifth_wheel_3 at 5.895 {
             mass: 27375.0, pitch_inertia: 15488.0,
-            axle trailer_3_1 at -1.705 (trailer) { mass: m_trailer, k_s: k_s_trailer, c_s: c_s_trailer, k_t: k_t_trailer, c_t: c_t },
-            axle trailer_3_2 at -3.105 (trailer) { mass: m_trailer, k_s: k_s_trailer, c_s: c_s_trailer, k_t: k_t_trailer, c_t: c_t },
-            axle trailer_3_3 at -4.505 (trailer) { mass: m_trailer, k_s: k_s_trailer, c_s: c_s_trailer, k_t: k_t_trailer, c_t: c_t },
+            axle trailer_3_1 at -1.705 (trailer),
+            axle trailer_3_2 at -3.105 (trailer),
+            axle trailer_3_3 at -4.505 (trailer),
         }
     }
 }
