@@ -170,14 +170,7 @@ impl SpanModel {
             return;
         }
         let (s, c) = (PI * x / self.span.length_m).sin_cos();
-        let two_c = 2.0 * c;
-        let (mut prev, mut cur) = (0.0, s);
-        for v in out.iter_mut() {
-            *v = self.amplitude * cur;
-            let next = two_c * cur - prev;
-            prev = cur;
-            cur = next;
-        }
+        self.shapes_from_phase(s, c, out);
     }
 
     /// As [`SpanModel::shapes_into`] from `sin` and `cos` of `pi x / L` (no trigonometry).

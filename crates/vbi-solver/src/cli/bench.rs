@@ -56,6 +56,7 @@ fn crossing(repeat: usize, out: &mut impl Write) -> Result<(), CliError> {
         "{:<34} {:>8} {:>8} {:>12} {:>12} {:>10} {:>8}",
         "case", "build", "steps", "median (ms)", "fastest (ms)", "per step", "target"
     )?;
+    let mut wide = false;
     for (vehicle, spans, kmh, target_ms) in [("sa5", 1, 80.0, 2.0), ("b-double", 15, 100.0, 20.0)] {
         let s = Scenario {
             vehicle: vehicle.into(),
@@ -69,6 +70,9 @@ fn crossing(repeat: usize, out: &mut impl Write) -> Result<(), CliError> {
                 Some(kane_core::StaticLoads::Given),
             )?)
             .map_err(|e| CliError::Input(e.to_string()))?;
+        wide = FastStepper::new(&sys, Newmark::default(), 1.0e-3)
+            .map_err(|e| CliError::Input(e.to_string()))?
+            .uses_avx2();
         for portable in [false, true] {
             let mut steps = 0;
             let mut failed = None;
@@ -91,7 +95,11 @@ fn crossing(repeat: usize, out: &mut impl Write) -> Result<(), CliError> {
                 out,
                 "{:<34} {:>8} {:>8} {:>12.2} {:>12.2} {:>8.2} µs {:>5} {}",
                 format!("{vehicle}, {spans} x 28 m, {kmh} km/h"),
-                if portable { "portable" } else { "AVX2" },
+                if portable || !wide {
+                    "portable"
+                } else {
+                    "AVX2"
+                },
                 steps,
                 ms,
                 fastest.as_secs_f64() * 1e3,
@@ -101,11 +109,10 @@ fn crossing(repeat: usize, out: &mut impl Write) -> Result<(), CliError> {
             )?;
         }
     }
-    if !std::arch::is_x86_feature_detected!("avx2") {
+    if !wide {
         writeln!(
             out,
-            "
-(this CPU has no AVX2: both rows ran the portable build)"
+            "\n(this CPU has no AVX2: both rows ran the portable build)"
         )?;
     }
     Ok(())

@@ -56,7 +56,8 @@ pub struct FastStepper<'s> {
     /// `nv` and `nt` padded to whole chunks.
     nvp: usize,
     ntp: usize,
-    /// Whether the CPU has AVX2 (the step then runs [`FastStepper::advance_avx2`]).
+    /// Whether the CPU has AVX2 (the step then runs `FastStepper::advance_avx2`).
+    #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
     wide: bool,
     /// Largest mode count of any span (the row count of a group's shape block).
     maxm: usize,
@@ -278,6 +279,12 @@ impl<'s> FastStepper<'s> {
     pub fn portable(mut self) -> Self {
         self.wide = false;
         self
+    }
+
+    /// Whether the step runs its AVX2 build (the CPU has AVX2 and [`FastStepper::portable`]
+    /// was not asked for).
+    pub fn uses_avx2(&self) -> bool {
+        self.wide
     }
 
     /// Continue from `state`, taken from a run of a system with the same vehicle and time step
