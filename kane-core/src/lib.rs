@@ -28,6 +28,7 @@
 // Index loops mirror the matrix formulas they implement; iterator chains would hide them.
 #![allow(clippy::needless_range_loop)]
 
+pub mod digits;
 pub mod error;
 #[cfg(feature = "numeric")]
 pub mod export;

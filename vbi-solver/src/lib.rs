@@ -32,7 +32,9 @@
 
 pub mod bridge;
 pub mod crossing;
+pub mod files;
 mod ron_input;
 pub use ron_input::RonError;
 pub mod study;
 pub mod vehicle;
+pub mod warning;

@@ -13,14 +13,8 @@ use kane_core::{ModelError, StaticLoads, Vehicle};
 #[derive(Debug, thiserror::Error)]
 pub enum VehicleError {
     /// The description file cannot be read.
-    #[error("cannot read vehicle file `{path}`")]
-    Read {
-        /// The file as given.
-        path: String,
-        /// The cause.
-        #[source]
-        source: std::io::Error,
-    },
+    #[error(transparent)]
+    Read(#[from] crate::files::FileError),
     /// The description is invalid, or its derivation or evaluation failed.
     #[error(transparent)]
     Model(#[from] ModelError),
@@ -35,10 +29,11 @@ fn is_file(spec: &str) -> bool {
 /// Resolve `spec`: a path to a `.ron` file (or any existing file), else a built-in name.
 pub fn description(spec: &str) -> Result<Vehicle, VehicleError> {
     if is_file(spec) {
-        let src = std::fs::read_to_string(spec).map_err(|source| VehicleError::Read {
-            path: spec.to_string(),
-            source,
-        })?;
+        let src = crate::files::read_text(
+            Path::new(spec),
+            "vehicle file",
+            crate::files::MAX_DESCRIPTION_BYTES,
+        )?;
         return Ok(Vehicle::from_ron_named(&src, spec)?);
     }
     Ok(vehicles::lookup(spec)?)
@@ -117,7 +112,7 @@ mod tests {
         ));
         assert!(matches!(
             linear("/no/such/file.ron", None),
-            Err(VehicleError::Read { .. })
+            Err(VehicleError::Read(_))
         ));
     }
 }

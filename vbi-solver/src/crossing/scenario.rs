@@ -149,15 +149,13 @@ pub enum ScenarioError {
     #[error("scenario: {0}")]
     Parse(RonError),
     /// A file named by a field cannot be read.
-    #[error("scenario field `{field}`: cannot read `{path}`")]
+    #[error("scenario field `{field}`")]
     Read {
         /// Field name.
         field: &'static str,
-        /// The path.
-        path: String,
-        /// The cause.
+        /// The cause (names the file).
         #[source]
-        source: std::io::Error,
+        source: crate::files::FileError,
     },
     /// A file named by a field is not an `x_m,elevation_m` table.
     #[error("scenario field `{field}`: `{path}` is not an `x_m,elevation_m` table")]
@@ -207,6 +205,8 @@ pub struct ScenarioRun {
     pub single_span_daf: f64,
     /// Viaduct amplification factor, [`vaf`] of the two.
     pub vaf: f64,
+    /// What is suspect about these numbers (empty when nothing is).
+    pub warnings: Vec<crate::warning::Warning>,
 }
 
 fn field(field: &'static str, reason: impl Into<String>) -> ScenarioError {
@@ -365,12 +365,14 @@ impl Scenario {
         )?)
     }
 
-    fn read(name: &'static str, p: &PathBuf) -> Result<Table, ScenarioError> {
-        let text = std::fs::read_to_string(p).map_err(|source| ScenarioError::Read {
-            field: name,
-            path: p.display().to_string(),
-            source,
-        })?;
+    fn read(name: &'static str, p: &std::path::Path) -> Result<Table, ScenarioError> {
+        let text =
+            crate::files::read_text(p, name, crate::files::MAX_TABLE_BYTES).map_err(|source| {
+                ScenarioError::Read {
+                    field: name,
+                    source,
+                }
+            })?;
         Table::from_csv(&text).map_err(|source| ScenarioError::Table {
             field: name,
             path: p.display().to_string(),
@@ -468,6 +470,7 @@ impl Scenario {
             scenario,
             crossing,
             single_span_daf,
+            warnings: Vec::new(),
         })
     }
 

@@ -51,17 +51,9 @@ pub enum CliError {
         #[source]
         source: vbi_solver::study::AxisError,
     },
-    /// A file given on the command line cannot be read.
-    #[error("cannot read {what} `{path}`")]
-    Read {
-        /// What the file should hold (`scenario`, `study`).
-        what: &'static str,
-        /// The file as given.
-        path: String,
-        /// The cause.
-        #[source]
-        source: std::io::Error,
-    },
+    /// A file given on the command line cannot be read, or an output cannot be written.
+    #[error(transparent)]
+    File(#[from] vbi_solver::files::FileError),
     /// A file cannot be written.
     #[error("cannot write `{path}`")]
     Write {
@@ -128,11 +120,12 @@ impl CliError {
         match self {
             CliError::Input(_)
             | CliError::Axis { .. }
-            | CliError::Read { .. }
             | CliError::Vehicle(_)
             | CliError::Model(_)
             | CliError::Scenario(_)
             | CliError::Study(_) => 2,
+            CliError::File(e) if e.is_input() => 2,
+            CliError::File(_) => 1,
             CliError::Numerical { .. } => 3,
             CliError::Run(RunError::Scenario(_)) => 2,
             CliError::Run(RunError::Integration(e)) | CliError::Integration(e) => integration(e),

@@ -79,11 +79,11 @@ impl RunArgs {
     fn scenario(&self) -> Result<Scenario, CliError> {
         let mut s = match &self.scenario {
             Some(p) => {
-                let text = std::fs::read_to_string(p).map_err(|source| CliError::Read {
-                    what: "scenario",
-                    path: p.display().to_string(),
-                    source,
-                })?;
+                let text = vbi_solver::files::read_text(
+                    p,
+                    "scenario",
+                    vbi_solver::files::MAX_DESCRIPTION_BYTES,
+                )?;
                 Scenario::from_ron(&text)?
             }
             None => Scenario::default(),
@@ -139,7 +139,11 @@ pub(crate) fn run(args: RunArgs) -> Result<(), CliError> {
         crossing: main,
         single_span_daf: single,
         vaf,
+        warnings,
     } = args.scenario()?.run(args.history.is_some())?;
+    for w in &warnings {
+        eprintln!("warning: {w}");
+    }
     if let (Some(path), Some(h)) = (&args.history, &main.history) {
         let f = std::fs::File::create(path).map_err(|source| CliError::Write {
             path: path.display().to_string(),
@@ -156,6 +160,7 @@ pub(crate) fn run(args: RunArgs) -> Result<(), CliError> {
             "spans": main.span_results,
             "single_span_daf": single,
             "vaf": vaf,
+            "warnings": warnings,
         });
         println!(
             "{}",

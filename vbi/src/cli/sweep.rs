@@ -81,12 +81,12 @@ pub struct SweepArgs {
     dry_run: bool,
 }
 
-fn read(what: &'static str, p: &PathBuf) -> Result<String, CliError> {
-    std::fs::read_to_string(p).map_err(|source| CliError::Read {
+fn read(what: &'static str, p: &std::path::Path) -> Result<String, CliError> {
+    Ok(vbi_solver::files::read_text(
+        p,
         what,
-        path: p.display().to_string(),
-        source,
-    })
+        vbi_solver::files::MAX_DESCRIPTION_BYTES,
+    )?)
 }
 
 impl SweepArgs {

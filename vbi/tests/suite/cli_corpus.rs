@@ -64,11 +64,7 @@ fn corpus_files_through_the_binary() {
         // The library loaders take text; the binary reads files and refuses invalid UTF-8
         // itself, naming the file.
         let utf8 = std::str::from_utf8(&std::fs::read(&path).unwrap()).is_ok();
-        let expect = if utf8 {
-            expect
-        } else {
-            "did not contain valid UTF-8"
-        };
+        let expect = if utf8 { expect } else { "is not UTF-8 text" };
         let out = match rel.split('/').next().unwrap() {
             "vehicles" => vbi(&["vehicle", "check", p], &dir),
             "scenarios" => vbi(&["run", "--scenario", rel], &dir),
