@@ -11,7 +11,9 @@ use kane_core::StaticLoads;
 use kane_core::numeric::LinearVehicle;
 use serde::{Deserialize, Serialize};
 
-use crate::bridge::profile::{Hog, IsoClass, ProfileError, RoadProfile, Roughness, Table};
+use crate::bridge::profile::{
+    Hog, IsoClass, ProfileError, RoadProfile, Roughness, RoughnessJoints, Table,
+};
 use crate::bridge::span::{Damping, Span};
 use crate::bridge::viaduct::{Viaduct, ViaductError};
 use crate::crossing::coupling::{CoupledSystem, CouplingError};
@@ -69,6 +71,10 @@ pub struct Scenario {
     pub hog_csv: Option<PathBuf>,
     /// ISO 8608 roughness class, `None` for a smooth road.
     pub roughness: Option<IsoClass>,
+    /// Whether the roughness runs on across the supports (`Continuous`, one road along the
+    /// whole viaduct) or is an independent realization per span, approach and departure
+    /// (`Independent`, a step at every joint, as the paper's Sec. 5).
+    pub roughness_joints: RoughnessJoints,
     /// Seed of the roughness realizations.
     pub seed: u64,
     /// Extra global profile `x_m,elevation_m` (CSV file) added to hog and roughness.
@@ -122,6 +128,7 @@ impl Default for Scenario {
             hog_mm: None,
             hog_csv: None,
             roughness: None,
+            roughness_joints: RoughnessJoints::Continuous,
             seed: 1,
             profile_csv: None,
             approach_m: 0.0,
@@ -390,7 +397,10 @@ impl Scenario {
                 .map(|s| Hog::Sine(self.hog_mm.map_or(s.length() / 400.0, |h| h / 1000.0)))
                 .collect(),
         };
-        let rough = self.roughness.map(|c| Roughness::new(c, self.seed));
+        let rough = self.roughness.map(|c| Roughness {
+            joints: self.roughness_joints,
+            ..Roughness::new(c, self.seed)
+        });
         let mut p = RoadProfile::with_hogs(viaduct, &hogs, rough.as_ref())?;
         if let Some(path) = &self.profile_csv {
             p = p.with_extra(Scenario::read("profile_csv", path)?);

@@ -286,7 +286,10 @@ fn superpose(
     if let Some(class) = first.roughness {
         for &seed in seeds {
             let hogs = vec![Hog::None; ns];
-            let r = Roughness::new(class, seed);
+            let r = Roughness {
+                joints: first.roughness_joints,
+                ..Roughness::new(class, seed)
+            };
             let p =
                 RoadProfile::with_hogs(&viaduct, &hogs, Some(&r)).map_err(ScenarioError::from)?;
             hr.push(run(&weightless, p)?.0);

@@ -38,6 +38,8 @@ fn study(name: &str, f: impl FnOnce(&mut Study)) -> Study {
         // The paper's static wheel loads are its Table 1 loads, whatever a vehicle declares.
         base: Scenario {
             static_loads: Some(kane_core::StaticLoads::Given),
+            // The paper's roughness is an independent realization per span (its Sec. 5).
+            roughness_joints: vbi_solver::bridge::profile::RoughnessJoints::Independent,
             ..Scenario::default()
         },
         vehicle: VEHICLES.iter().map(|v| v.to_string()).collect(),
