@@ -115,12 +115,19 @@ pub enum NumericError {
         /// Column.
         col: usize,
     },
-    /// The mass matrix is not symmetric positive definite.
-    #[error("the mass matrix is not symmetric positive definite")]
-    MassNotPositiveDefinite,
-    /// The stiffness matrix has a zero or negative mode: the vehicle is a mechanism.
+    /// The mass matrix is not symmetric positive definite. A description's masses and
+    /// inertias are checked field by field first ([`crate::validate`]), so this is the last
+    /// line of defence, reached by matrices built some other way.
     #[error(
-        "the stiffness matrix is singular: the mode dominated by `{dof}` is unrestrained (a mechanism; give that unit axles or a hitch)"
+        "the mass matrix is not symmetric positive definite (every mass and inertia must be positive)"
+    )]
+    MassNotPositiveDefinite,
+    /// The stiffness matrix has a zero, negative or negligible mode. A description's values are
+    /// checked field by field and its supports counted first ([`crate::validate`]), so what
+    /// remains is geometry (axles at one position under a pitching unit) or stiffnesses many
+    /// orders apart.
+    #[error(
+        "the stiffness matrix is singular: the mode dominated by `{dof}` is unrestrained or nearly so (its supports do not hold it: put its axles at different positions, or give that unit another axle or a hitch; or its springs are many orders of magnitude softer than the others)"
     )]
     Mechanism {
         /// The DOF with the largest share of the unrestrained mode.

@@ -167,7 +167,7 @@ pub struct Vehicle {
     #[serde(default = "default_gravity")]
     pub gravity: Value,
     /// Named parameters with their default values (SI).
-    #[serde(default)]
+    #[serde(default, deserialize_with = "unique_keys")]
     pub parameters: BTreeMap<String, f64>,
     /// Units; the first unit that is no hitch's `rear` is the lead unit.
     pub units: Vec<Unit>,
@@ -177,11 +177,46 @@ pub struct Vehicle {
     /// Axles.
     pub axles: Vec<Axle>,
     /// Given static axle loads, kg per axle (mass equivalent; the wheel force is `kg * g`).
-    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    #[serde(
+        default,
+        skip_serializing_if = "BTreeMap::is_empty",
+        deserialize_with = "unique_keys"
+    )]
     pub axle_loads_kg: BTreeMap<String, Value>,
     /// Which static loads the linear model reports.
     #[serde(default)]
     pub static_loads: StaticLoads,
+}
+
+/// A map read with every key once. serde's maps keep the last of two equal keys, so a
+/// parameter written twice would silently take its second value; this refuses it, and the
+/// RON reader's error points at the second entry.
+fn unique_keys<'de, D, V>(d: D) -> Result<BTreeMap<String, V>, D::Error>
+where
+    D: Deserializer<'de>,
+    V: Deserialize<'de>,
+{
+    struct Unique<V>(std::marker::PhantomData<V>);
+    impl<'de, V: Deserialize<'de>> Visitor<'de> for Unique<V> {
+        type Value = BTreeMap<String, V>;
+        fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+            f.write_str("a map with each key once")
+        }
+        fn visit_map<A: de::MapAccess<'de>>(self, mut map: A) -> Result<Self::Value, A::Error> {
+            let mut out = BTreeMap::new();
+            while let Some(key) = map.next_key::<String>()? {
+                let value = map.next_value()?;
+                if out.contains_key(&key) {
+                    return Err(de::Error::custom(format!(
+                        "duplicate key `{key}` (write each key once: the second value would silently replace the first)"
+                    )));
+                }
+                out.insert(key, value);
+            }
+            Ok(out)
+        }
+    }
+    d.deserialize_map(Unique(std::marker::PhantomData))
 }
 
 fn default_gravity() -> Value {

@@ -1,9 +1,11 @@
 //! What a broken rule of a vehicle description looks like: the [`Place`] it is at and the
-//! [`Rule`] it breaks. A leaf of the crate (it names no other module), so that the model's
+//! [`Rule`] it breaks. Near a leaf of the crate (it names only [`crate::digits`]), so that the model's
 //! error type can carry problems without depending on the rules that find them
 //! ([`crate::validate`]).
 
 use std::fmt;
+
+use crate::digits::Sig;
 
 /// Most units a description may have.
 pub const MAX_UNITS: usize = 64;
@@ -90,43 +92,149 @@ impl fmt::Display for Place {
 }
 
 /// The range a numeric field must lie in.
+///
+/// The physical ranges ([`Range::Mass`] ... [`Range::Gravity`]) are wide: each admits every
+/// road vehicle by two orders of magnitude or more and refuses what can only be a slip (a unit
+/// typed wrong, an exponent too many), so that the field is named before a matrix built from it
+/// fails, or silently gives a wrong number. `docs/concepts.md` lists them with their reasons.
 #[derive(Copy, Clone, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum Range {
-    /// `x > 0`, finite (masses, inertias, stiffnesses, gravity, loads).
+    /// `x > 0`, finite.
     Positive,
-    /// `x >= 0`, finite (dampings).
+    /// `x >= 0`, finite.
     NonNegative,
-    /// Any finite number (positions).
+    /// Any finite number.
     Finite,
+    /// A mass, kg: unit and axle masses, given axle loads ([`MASS_KG`]).
+    Mass,
+    /// A pitch moment of inertia, kg m^2 ([`INERTIA_KG_M2`]).
+    Inertia,
+    /// A spring stiffness, N/m: suspensions and tyres ([`STIFFNESS_N_M`]).
+    Stiffness,
+    /// A viscous damping, N s/m: suspensions and tyres ([`DAMPING_N_S_M`]).
+    Damping,
+    /// A position on a unit from its centre of gravity, m: axles and hitch pins
+    /// ([`POSITION_M`]).
+    Position,
+    /// The gravitational acceleration, m/s^2 ([`GRAVITY_M_S2`]).
+    Gravity,
 }
 
+/// Unit and axle masses and given axle loads, kg: a wheel set weighs some 30 kg and the
+/// heaviest road unit some 100 t; outside 0.1 kg..1000 t the value is a slip (g for kg, t for kg).
+pub const MASS_KG: (f64, f64) = (0.1, 1.0e6);
+/// Pitch inertias, kg m^2: real units have 1e3..1e6; outside 0.1..1e8 the value is a slip.
+pub const INERTIA_KG_M2: (f64, f64) = (0.1, 1.0e8);
+/// Stiffnesses, N/m: suspensions 1e5..4e6, tyres 1e6..5e6 per axle; at most 1e9 (200 times the
+/// stiffest tyre: stiffer is a rigid link, which only shortens the time step) and at least
+/// 1 N/m (softer carries no load).
+pub const STIFFNESS_N_M: (f64, f64) = (1.0, 1.0e9);
+/// Dampings, N s/m: suspensions up to some 1e5; at most 1e7, which would lock any suspension.
+pub const DAMPING_N_S_M: (f64, f64) = (0.0, 1.0e7);
+/// Axle and hitch positions, m from the unit's centre of gravity: no road unit is longer than
+/// 20 m (semi-trailers reach 16 m), so a point 30 m from its centre of gravity is a slip (a
+/// position measured from the front of the vehicle, or in mm).
+pub const POSITION_M: (f64, f64) = (-30.0, 30.0);
+/// Gravity, m/s^2: Earth's is 9.78..9.83; 1..30 admits any deliberate study (the Moon's 1.6,
+/// Jupiter's 24.8) and refuses slips (981 for cm/s^2).
+pub const GRAVITY_M_S2: (f64, f64) = (1.0, 30.0);
+
+/// Given axle loads whose sum differs from the vehicle's mass by more than this fraction are
+/// refused: the static wheel loads then do not carry the vehicle, and every DAF divides by a
+/// wrong static response. Measured loads differ from a model's masses by a few percent (the
+/// paper's SA6: 1.7 %); 20 % is far beyond any weighbridge's or model's error.
+pub const LOAD_SUM_REFUSED: f64 = 0.20;
+/// Given axle loads whose sum differs from the vehicle's mass by more than this fraction (and at
+/// most [`LOAD_SUM_REFUSED`]) are run with a warning: 1 % is the accuracy of a weighbridge, so a
+/// larger gap is the model's, and the reader of a DAF should know it.
+pub const LOAD_SUM_WARNED: f64 = 0.01;
+
 impl Range {
-    /// Does `x` lie in the range?
-    pub fn holds(self, x: f64) -> bool {
+    /// The physical bounds `(lowest, highest)` and their unit, for the physical ranges.
+    pub fn bounds(self) -> Option<((f64, f64), &'static str)> {
+        Some(match self {
+            Range::Positive | Range::NonNegative | Range::Finite => return None,
+            Range::Mass => (MASS_KG, "kg"),
+            Range::Inertia => (INERTIA_KG_M2, "kg m^2"),
+            Range::Stiffness => (STIFFNESS_N_M, "N/m"),
+            Range::Damping => (DAMPING_N_S_M, "N s/m"),
+            Range::Position => (POSITION_M, "m"),
+            Range::Gravity => (GRAVITY_M_S2, "m/s^2"),
+        })
+    }
+
+    /// The sign a value of the range must have, if any: positive (masses, stiffnesses),
+    /// non-negative (dampings) or none (positions).
+    fn sign(self) -> Range {
         match self {
-            Range::Positive => x.is_finite() && x > 0.0,
-            Range::NonNegative => x.is_finite() && x >= 0.0,
-            Range::Finite => x.is_finite(),
+            Range::Positive | Range::Mass | Range::Inertia | Range::Stiffness | Range::Gravity => {
+                Range::Positive
+            }
+            Range::NonNegative | Range::Damping => Range::NonNegative,
+            Range::Finite | Range::Position => Range::Finite,
         }
     }
 
-    /// The range in one word (`"positive"`), for messages that say "finite" elsewhere.
-    pub fn word(self) -> &'static str {
+    /// Does `x` lie in the range?
+    pub fn holds(self, x: f64) -> bool {
+        let signed = match self.sign() {
+            Range::Positive => x.is_finite() && x > 0.0,
+            Range::NonNegative => x.is_finite() && x >= 0.0,
+            _ => x.is_finite(),
+        };
+        signed && self.bounds().is_none_or(|((lo, hi), _)| lo <= x && x <= hi)
+    }
+
+    /// What `x`, which breaks the range, must be instead: the sign it lacks (`"positive and
+    /// finite"`) or the bound it passes (`"at most 1e+09 N/m"`).
+    pub fn requirement(self, x: f64) -> String {
+        let sign = self.sign();
+        if !sign.holds_sign(x) {
+            return sign.to_string();
+        }
+        match self.bounds() {
+            Some(((lo, _), unit)) if x < lo => format!("at least {} {unit}", Sig(lo)),
+            Some(((_, hi), unit)) if x > hi => format!("at most {} {unit}", Sig(hi)),
+            _ => self.to_string(),
+        }
+    }
+
+    /// [`Range::requirement`] with the sign in one word (`"positive"`), for the `vehicle!`
+    /// macro's messages.
+    pub fn requirement_word(self, x: f64) -> String {
+        if self.holds_sign(x) {
+            self.requirement(x)
+        } else {
+            self.sign().word()
+        }
+    }
+
+    fn holds_sign(self, x: f64) -> bool {
+        Range::holds(self.sign(), x)
+    }
+
+    /// The range in one word (`"positive"`), for messages that say "finite" elsewhere; the
+    /// physical ranges in their bounds (`"between 1 and 1e+09 N/m"`).
+    pub fn word(self) -> String {
         match self {
-            Range::Positive => "positive",
-            Range::NonNegative => "non-negative",
-            Range::Finite => "finite",
+            Range::Positive => "positive".into(),
+            Range::NonNegative => "non-negative".into(),
+            Range::Finite => "finite".into(),
+            other => other.to_string(),
         }
     }
 }
 
 impl fmt::Display for Range {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(match self {
-            Range::Positive => "positive and finite",
-            Range::NonNegative => "non-negative and finite",
-            Range::Finite => "finite",
-        })
+        match self.bounds() {
+            Some(((lo, hi), unit)) => write!(f, "between {} and {} {unit}", Sig(lo), Sig(hi)),
+            None => f.write_str(match self {
+                Range::Positive => "positive and finite",
+                Range::NonNegative => "non-negative and finite",
+                _ => "finite",
+            }),
+        }
     }
 }
 
@@ -218,6 +326,14 @@ pub enum Rule {
     MissingAxleLoad,
     /// A parameter that no field refers to (it would silently change nothing).
     UnusedParameter,
+    /// Given axle loads whose sum differs from the vehicle's mass by more than
+    /// [`LOAD_SUM_REFUSED`].
+    LoadsDisagree {
+        /// The sum of the given axle loads, kg.
+        given_kg: f64,
+        /// The sum of the unit and axle masses, kg.
+        mass_kg: f64,
+    },
     /// A unit with fewer supports than it has free motions: the vehicle is a mechanism.
     Unsupported {
         /// Its axles, the hitch that tows it and the grounded units it tows.
@@ -286,19 +402,31 @@ impl fmt::Display for Problem {
                 f,
                 "{item} is towed by a hitch and so must pitch: give it a pitch_inertia"
             ),
-            Rule::OutOfRange { range, value } => {
-                write!(f, "{} must be {range}, got {value}", self.place)
-            }
+            Rule::OutOfRange { range, value } => write!(
+                f,
+                "{} must be {}, got {}",
+                self.place,
+                range.requirement(*value),
+                Sig(*value)
+            ),
             Rule::ParameterOutOfRange { value, uses } => {
-                write!(f, "{item} is {value}, but ")?;
+                write!(f, "{item} is {}, but ", Sig(*value))?;
                 for (k, (place, range)) in uses.iter().enumerate() {
                     if k > 0 {
                         f.write_str("; ")?;
                     }
-                    write!(f, "{place} must be {range}")?;
+                    write!(f, "{place} must be {}", range.requirement(*value))?;
                 }
                 Ok(())
             }
+            Rule::LoadsDisagree { given_kg, mass_kg } => write!(
+                f,
+                "axle_loads_kg: the given axle loads sum to {} kg but the vehicle's units and axles weigh {} kg, {} % apart (more than {} %, so the static wheel loads would not carry the vehicle): correct the loads or the masses",
+                Sig(*given_kg),
+                Sig(*mass_kg),
+                Sig(100.0 * (given_kg - mass_kg).abs() / mass_kg),
+                Sig(100.0 * LOAD_SUM_REFUSED)
+            ),
             Rule::SuspensionWithoutMass => write!(
                 f,
                 "{item} has a suspension but no mass: give it a mass, or drop the suspension to put the tyre directly under the unit"

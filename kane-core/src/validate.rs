@@ -12,7 +12,26 @@
 use std::collections::{BTreeMap, BTreeSet};
 
 use crate::model::{StaticLoads, Value, Vehicle, did_you_mean};
-pub use crate::problem::{Item, MAX_AXLES, MAX_UNITS, Place, Problem, Problems, Range, Rule};
+pub use crate::problem::{
+    DAMPING_N_S_M, GRAVITY_M_S2, INERTIA_KG_M2, Item, LOAD_SUM_REFUSED, LOAD_SUM_WARNED, MASS_KG,
+    MAX_AXLES, MAX_UNITS, POSITION_M, Place, Problem, Problems, Range, Rule, STIFFNESS_N_M,
+};
+
+/// The given axle loads of a description against its masses, at the parameters' defaults.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct LoadSum {
+    /// Sum of the given axle loads, kg.
+    pub given_kg: f64,
+    /// Sum of the unit and axle masses, kg: what the loads must carry.
+    pub mass_kg: f64,
+}
+
+impl LoadSum {
+    /// `|given - mass| / mass`: 0.017 for the paper's SA6.
+    pub fn gap(&self) -> f64 {
+        (self.given_kg - self.mass_kg).abs() / self.mass_kg
+    }
+}
 
 /// The unit tree of a checked vehicle. Only [`Vehicle::check`] makes one (outside this
 /// crate it cannot be built), so holding one means the description obeys every rule.
@@ -102,6 +121,29 @@ impl<'v> Checker<'v> {
 }
 
 impl Vehicle {
+    /// The sum of the given axle loads against the vehicle's masses, when every axle has a
+    /// given load and every value resolves (parameters at their defaults); `None` otherwise.
+    /// Above [`LOAD_SUM_REFUSED`] [`Vehicle::check`] refuses the description; above
+    /// [`LOAD_SUM_WARNED`] a run with the given loads should say so.
+    pub fn given_load_sum(&self) -> Option<LoadSum> {
+        let num = |x: &Value| match x {
+            Value::Num(x) => Some(*x),
+            Value::Param(p) => self.parameters.get(p).copied(),
+        };
+        let mut given_kg = 0.0;
+        for a in &self.axles {
+            given_kg += num(self.axle_loads_kg.get(&a.name)?)?;
+        }
+        let mut mass_kg = 0.0;
+        for u in &self.units {
+            mass_kg += num(&u.mass)?;
+        }
+        for m in self.axles.iter().filter_map(|a| a.mass.as_ref()) {
+            mass_kg += num(m)?;
+        }
+        (mass_kg > 0.0 && !self.axles.is_empty()).then_some(LoadSum { given_kg, mass_kg })
+    }
+
     /// Apply every rule of a vehicle description: names, references, the unit tree, value
     /// ranges, given loads, unused parameters and support. Returns the unit tree, or every
     /// problem found (each with its [`Place`]).
@@ -239,12 +281,12 @@ impl Vehicle {
         }
 
         // Values and ranges.
-        c.value(&Item::Vehicle, "gravity", &v.gravity, Range::Positive);
+        c.value(&Item::Vehicle, "gravity", &v.gravity, Range::Gravity);
         for (i, u) in v.units.iter().enumerate() {
             let item = Item::Unit(u.name.clone());
-            c.value(&item, "mass", &u.mass, Range::Positive);
+            c.value(&item, "mass", &u.mass, Range::Mass);
             match &u.pitch_inertia {
-                Some(inertia) => c.value(&item, "pitch_inertia", inertia, Range::Positive),
+                Some(inertia) => c.value(&item, "pitch_inertia", inertia, Range::Inertia),
                 None if parent[i].is_some() => {
                     c.report(Place::field(item, "pitch_inertia"), Rule::TowedWithoutPitch)
                 }
@@ -253,8 +295,8 @@ impl Vehicle {
         }
         for h in &v.hitches {
             let item = Item::Hitch(h.name.clone());
-            c.value(&item, "front_x", &h.front_x, Range::Finite);
-            c.value(&item, "rear_x", &h.rear_x, Range::Finite);
+            c.value(&item, "front_x", &h.front_x, Range::Position);
+            c.value(&item, "rear_x", &h.rear_x, Range::Position);
         }
         if v.axles.is_empty() {
             c.report(Place::item(Item::Vehicle), Rule::NoAxles);
@@ -264,13 +306,18 @@ impl Vehicle {
             if c.unit_index(&a.unit).is_none() {
                 c.unknown_unit(Place::field(item.clone(), "unit"), &a.unit);
             }
-            c.value(&item, "x", &a.x, Range::Finite);
+            c.value(&item, "x", &a.x, Range::Position);
             if let Some(m) = &a.mass {
-                c.value(&item, "mass", m, Range::Positive);
+                c.value(&item, "mass", m, Range::Mass);
             }
             if let Some(s) = &a.suspension {
-                c.value(&item, "suspension.stiffness", &s.stiffness, Range::Positive);
-                c.value(&item, "suspension.damping", &s.damping, Range::NonNegative);
+                c.value(
+                    &item,
+                    "suspension.stiffness",
+                    &s.stiffness,
+                    Range::Stiffness,
+                );
+                c.value(&item, "suspension.damping", &s.damping, Range::Damping);
                 if a.mass.is_none() {
                     c.report(
                         Place::field(item.clone(), "suspension"),
@@ -278,8 +325,8 @@ impl Vehicle {
                     );
                 }
             }
-            c.value(&item, "tyre.stiffness", &a.tyre.stiffness, Range::Positive);
-            c.value(&item, "tyre.damping", &a.tyre.damping, Range::NonNegative);
+            c.value(&item, "tyre.stiffness", &a.tyre.stiffness, Range::Stiffness);
+            c.value(&item, "tyre.damping", &a.tyre.damping, Range::Damping);
         }
         for (axle, load) in &v.axle_loads_kg {
             if v.axles.iter().any(|a| &a.name == axle) {
@@ -287,7 +334,7 @@ impl Vehicle {
                     &Item::Axle(axle.clone()),
                     "axle_loads_kg",
                     load,
-                    Range::Positive,
+                    Range::Mass,
                 );
             } else {
                 let hint = did_you_mean(axle, v.axles.iter().map(|a| a.name.as_str()));
@@ -328,6 +375,20 @@ impl Vehicle {
             }
         }
         if !c.problems.is_empty() {
+            return Err(fail(c));
+        }
+
+        // Given loads must carry the vehicle (every value is in range by now).
+        if let Some(sum) = v.given_load_sum()
+            && sum.gap() > LOAD_SUM_REFUSED
+        {
+            c.report(
+                Place::field(Item::Vehicle, "axle_loads_kg"),
+                Rule::LoadsDisagree {
+                    given_kg: sum.given_kg,
+                    mass_kg: sum.mass_kg,
+                },
+            );
             return Err(fail(c));
         }
 

@@ -7,6 +7,7 @@
 
 use std::collections::BTreeMap;
 
+use kane_core::digits::Sig;
 use kane_core::model::Vehicle;
 use kane_core::validate::{Item as Part, Place, Problem, Range, Rule, Topology};
 use proc_macro2::Span;
@@ -166,8 +167,9 @@ fn describe(place: &Place, vehicle: &Vehicle) -> String {
     }
 }
 
-fn words(uses: &[(Place, Range)], vehicle: &Vehicle) -> String {
-    let same = uses.iter().all(|(_, r)| *r == uses[0].1);
+fn words(uses: &[(Place, Range)], value: f64, vehicle: &Vehicle) -> String {
+    let need = |r: &Range| r.requirement_word(value);
+    let same = uses.iter().all(|(_, r)| need(r) == need(&uses[0].1));
     let (first, _) = &uses[0];
     let alike = uses.iter().all(|(p, _)| {
         p.field == first.field && p.item.kind() == first.item.kind() && p.field.is_some()
@@ -186,7 +188,7 @@ fn words(uses: &[(Place, Range)], vehicle: &Vehicle) -> String {
             first.item.kind(),
             init.join(", "),
             last[0],
-            uses[0].1.word()
+            need(&uses[0].1)
         )
     } else if same {
         let names: Vec<String> = uses.iter().map(|(p, _)| describe(p, vehicle)).collect();
@@ -195,10 +197,10 @@ fn words(uses: &[(Place, Range)], vehicle: &Vehicle) -> String {
             [init @ .., last] => format!("{} and {last}", init.join(", ")),
             [] => String::new(),
         };
-        format!("{list} must be {}", uses[0].1.word())
+        format!("{list} must be {}", need(&uses[0].1))
     } else {
         uses.iter()
-            .map(|(p, r)| format!("{} must be {}", describe(p, vehicle), r.word()))
+            .map(|(p, r)| format!("{} must be {}", describe(p, vehicle), need(r)))
             .collect::<Vec<_>>()
             .join(", and ")
     }
@@ -215,13 +217,15 @@ fn message(
     let name = item.name();
     match &p.rule {
         Rule::OutOfRange { range, value } => format!(
-            "{} must be {}, got {value}",
+            "{} must be {}, got {}",
             describe(&p.place, vehicle),
-            range.word()
+            range.requirement_word(*value),
+            Sig(*value)
         ),
         Rule::ParameterOutOfRange { value, uses } => format!(
-            "parameter `{name}` defaults to {value}, but {}",
-            words(uses, vehicle)
+            "parameter `{name}` defaults to {}, but {}",
+            Sig(*value),
+            words(uses, *value, vehicle)
         ),
         Rule::UnknownParameter { name, hint } => {
             let hint = if hint.is_empty() && params.is_empty() {

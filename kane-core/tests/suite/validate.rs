@@ -37,7 +37,7 @@ fn every_problem_is_reported_at_its_place() {
             (
                 Place::field(Item::Unit("body".into()), "mass"),
                 Rule::OutOfRange {
-                    range: Range::Positive,
+                    range: Range::Mass,
                     value: -1.0
                 }
             ),
@@ -51,7 +51,7 @@ fn every_problem_is_reported_at_its_place() {
             (
                 Place::field(Item::Axle("wheel".into()), "tyre.damping"),
                 Rule::OutOfRange {
-                    range: Range::NonNegative,
+                    range: Range::Damping,
                     value: -5.0
                 }
             ),
@@ -189,4 +189,97 @@ fn a_parameter_problem_points_at_the_parameter_line() {
         e.to_string(),
         "parameter `k` is -200000, but axle `wheel`: tyre stiffness must be positive and finite"
     );
+}
+
+/// The message of `src` read as the file `q.ron`.
+fn file_error(src: &str) -> String {
+    Vehicle::from_ron_named(src, "q.ron")
+        .expect_err("the description is refused")
+        .to_string()
+}
+
+#[test]
+fn a_tyre_stiffness_of_1e300_is_refused_at_its_field_not_by_the_modes() {
+    // On the matrices, k = 1e300 drowns every other stiffness and the modal check called the
+    // body's bounce an unrestrained mechanism and advised axles. The field check names it.
+    let src = QUARTER.replace(r#"{"k": 2.0e5}"#, r#"{"k": 1e300}"#);
+    let e = file_error(&src);
+    assert!(
+        e.contains(
+            "parameter `k` is 1e+300, but axle `wheel`: tyre stiffness must be at most 1e+09 N/m"
+        ),
+        "{e}"
+    );
+    assert!(e.starts_with("q.ron: line 1:"), "{e}");
+    assert!(!e.contains("unrestrained"), "{e}");
+    let src = QUARTER.replace("stiffness: 2.0e4", "stiffness: 1e-300");
+    let e = file_error(&src);
+    assert!(
+        e.contains("axle `wheel`: suspension stiffness must be at least 1 N/m, got 1e-300"),
+        "{e}"
+    );
+}
+
+#[test]
+fn gravity_outside_a_sane_range_is_refused() {
+    for (g, want) in [
+        ("1e300", "gravity must be at most 30 m/s^2, got 1e+300"),
+        ("981.0", "gravity must be at most 30 m/s^2, got 981"),
+        ("0.001", "gravity must be at least 1 m/s^2, got 0.001"),
+    ] {
+        let src = QUARTER.replace(r#"name: "q","#, &format!(r#"name: "q", gravity: {g},"#));
+        let e = file_error(&src);
+        assert!(e.contains(want), "{e}");
+    }
+}
+
+#[test]
+fn an_axle_1_km_from_its_unit_is_refused_naming_the_axle() {
+    let src = QUARTER.replace("x: 0.0", "x: -1000.0");
+    let e = file_error(&src);
+    assert_eq!(
+        e,
+        "q.ron: line 3: axle `wheel`: x must be at least -30 m, got -1000"
+    );
+}
+
+#[test]
+fn given_loads_of_1_kg_are_refused_by_their_sum() {
+    // 1 kg under a 440 kg quarter car (400 kg body, 40 kg axle): the static wheel load would
+    // carry 0.2 % of the weight, and every DAF would divide by a static response 440 times too
+    // small (the bug: a DAF of 581). The sum rule refuses a gap above 20 %.
+    let src = QUARTER.replace(
+        "units:",
+        "static_loads: Given, axle_loads_kg: {\"wheel\": 1.0}, units:",
+    );
+    let e = file_error(&src);
+    assert!(
+        e.contains("axle_loads_kg: the given axle loads sum to 1 kg but the vehicle's units and axles weigh 440 kg, 99.77 % apart"),
+        "{e}"
+    );
+    // 10 % apart: accepted by the check (a run warns, `vbi_solver::vehicle`).
+    let v = parse(&src.replace("1.0}", "484.0}"));
+    assert!(v.check().is_ok());
+    let sum = v.given_load_sum().unwrap();
+    assert_eq!((sum.given_kg, sum.mass_kg), (484.0, 440.0));
+    assert!((sum.gap() - 0.1).abs() < 1e-12);
+}
+
+#[test]
+fn a_duplicated_key_is_refused_naming_the_key_and_its_line() {
+    // serde's maps keep the last value of a repeated key: the first `k` would silently vanish.
+    let src = QUARTER.replace(
+        r#"parameters: {"k": 2.0e5},"#,
+        "parameters: {\"k\": 2.0e5,\n  \"k\": 3.0e5},",
+    );
+    let e = file_error(&src);
+    assert!(e.starts_with("q.ron: line 2, column"), "{e}");
+    assert!(e.contains("duplicate key `k`"), "{e}");
+    let src = QUARTER.replace(
+        "units:",
+        "static_loads: Given,\n axle_loads_kg: {\"wheel\": 440.0, \"wheel\": 1.0}, units:",
+    );
+    let e = file_error(&src);
+    assert!(e.starts_with("q.ron: line 3, column"), "{e}");
+    assert!(e.contains("duplicate key `wheel`"), "{e}");
 }
