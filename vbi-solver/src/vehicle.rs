@@ -6,8 +6,12 @@
 
 use std::path::Path;
 
+use kane_core::digits::Sig;
 use kane_core::numeric::LinearVehicle;
+use kane_core::validate::LOAD_SUM_WARNED;
 use kane_core::{ModelError, StaticLoads, Vehicle};
+
+use crate::warning::Warning;
 
 /// Why a vehicle cannot be had.
 #[derive(Debug, thiserror::Error)]
@@ -55,16 +59,51 @@ pub fn resolve(
     spec: &str,
     loads: Option<StaticLoads>,
 ) -> Result<(LinearVehicle, StaticLoads), VehicleError> {
+    resolve_with_warnings(spec, loads).map(|(v, l, _)| (v, l))
+}
+
+/// [`resolve`], with what is suspect about running the model with those loads
+/// ([`warnings`]), from the same reading of the description.
+pub fn resolve_with_warnings(
+    spec: &str,
+    loads: Option<StaticLoads>,
+) -> Result<(LinearVehicle, StaticLoads, Vec<Warning>), VehicleError> {
     if !is_file(spec)
         && let Some(b) = vehicles::builtin(spec)
     {
         let loads = loads.unwrap_or(b.static_loads());
-        return Ok((b.linear(Some(loads))?, loads));
+        let warned = warnings(b.description(), loads);
+        return Ok((b.linear(Some(loads))?, loads, warned));
     }
     let v = description(spec)?;
     let d = kane_core::derive(&v)?;
     let loads = loads.unwrap_or(d.static_loads);
-    Ok((d.linear_vehicle_with(&d.defaults(), loads)?, loads))
+    let warned = warnings(&v, loads);
+    Ok((d.linear_vehicle_with(&d.defaults(), loads)?, loads, warned))
+}
+
+/// What is suspect about running the checked description `v` with `loads`: given axle loads
+/// whose sum differs from the vehicle's mass by more than [`LOAD_SUM_WARNED`] (the check
+/// refuses more than [`kane_core::validate::LOAD_SUM_REFUSED`]): the static wheel loads then
+/// carry more or less than the vehicle, and the DAF's static response is off by as much.
+pub fn warnings(v: &Vehicle, loads: StaticLoads) -> Vec<Warning> {
+    let mut out = Vec::new();
+    if loads == StaticLoads::Given
+        && let Some(sum) = v.given_load_sum()
+        && sum.gap() > LOAD_SUM_WARNED
+    {
+        out.push(Warning::new(
+            format!("vehicle `{}`: axle_loads_kg", v.name),
+            format!(
+                "the given axle loads sum to {} kg, {} % {} than its units and axles weigh ({} kg); the static wheel loads are the given ones (use static_loads: Equilibrium for loads that carry the model's weight)",
+                Sig(sum.given_kg),
+                Sig(100.0 * sum.gap()),
+                if sum.given_kg > sum.mass_kg { "more" } else { "less" },
+                Sig(sum.mass_kg)
+            ),
+        ));
+    }
+    out
 }
 
 #[cfg(test)]
@@ -93,6 +132,23 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn given_loads_a_few_percent_off_the_mass_are_warned_not_refused() {
+        // The paper's SA6: its Table 1 loads and its Table 2 masses differ by 1.7 %, more than
+        // the 1 % of a weighbridge: it runs, with a warning naming the field.
+        let v = description("sa6").unwrap();
+        let gap = v.given_load_sum().unwrap().gap();
+        assert!((gap - 0.017).abs() < 0.0005, "SA6 gap {gap}");
+        let (_, loads, w) = resolve_with_warnings("sa6", Some(StaticLoads::Given)).unwrap();
+        assert_eq!(loads, StaticLoads::Given);
+        assert_eq!(w.len(), 1, "{w:?}");
+        assert_eq!(w[0].subject, "vehicle `sa6`: axle_loads_kg");
+        assert!(w[0].message.contains("1.7"), "{}", w[0].message);
+        // With its own equilibrium loads nothing is suspect.
+        let (_, _, w) = resolve_with_warnings("sa6", Some(StaticLoads::Equilibrium)).unwrap();
+        assert!(w.is_empty(), "{w:?}");
     }
 
     #[test]

@@ -18,6 +18,7 @@ use std::f64::consts::PI;
 use std::fmt;
 use std::sync::Arc;
 
+use kane_core::digits::Sig;
 use kane_core::parse::ParseChoiceError;
 use rand::{RngExt, SeedableRng};
 use serde::{Deserialize, Serialize};
@@ -299,7 +300,9 @@ pub enum ProfileError {
     },
     /// A roughness band that is empty or not positive.
     #[error(
-        "profile field `roughness`: band {n_min}..{n_max} cycles/m must satisfy 0 < n_min < n_max"
+        "profile field `roughness`: band {}..{} cycles/m must satisfy 0 < n_min < n_max",
+        Sig(*.n_min),
+        Sig(*.n_max)
     )]
     Band {
         /// Lowest frequency given.
@@ -422,7 +425,7 @@ impl RoadProfile {
                 Hog::Sine(h0) if !h0.is_finite() => {
                     return Err(ProfileError::Field {
                         field: "hog",
-                        reason: format!("height {h0} is not finite"),
+                        reason: format!("height {} is not finite", Sig(*h0)),
                     });
                 }
                 _ => {}

@@ -12,6 +12,7 @@
 
 use std::f64::consts::PI;
 
+use kane_core::digits::Sig;
 use serde::{Deserialize, Serialize};
 
 /// Modal damping of a span.
@@ -73,7 +74,7 @@ pub struct Span {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SpanError {
     /// A field that must be a positive finite number is not.
-    #[error("span field `{field}` must be positive and finite, got {value}")]
+    #[error("span field `{field}` must be positive and finite, got {}", Sig(*.value))]
     NotPositive {
         /// Field name.
         field: &'static str,
@@ -84,7 +85,10 @@ pub enum SpanError {
     #[error("span field `modes` must be at least 1")]
     NoModes,
     /// A damping ratio outside [0, 1).
-    #[error("span field `damping` gives mode {mode} a ratio {ratio}, expected 0 <= ratio < 1")]
+    #[error(
+        "span field `damping` gives mode {mode} a ratio {}, expected 0 <= ratio < 1",
+        Sig(*.ratio)
+    )]
     Damping {
         /// Mode (1-based).
         mode: usize,

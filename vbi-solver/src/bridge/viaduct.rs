@@ -5,6 +5,8 @@
 //! the approach is `-approach_m <= x < 0`, span `k` covers `[start_k, start_k + L_k]`, and the
 //! departure follows the last span. A tyre loads the span it stands on and no other.
 
+use kane_core::digits::Sig;
+
 use crate::bridge::span::{Span, SpanError, SpanModel};
 
 /// Why a viaduct description is unusable.
@@ -22,7 +24,10 @@ pub enum ViaductError {
         source: SpanError,
     },
     /// Negative or non-finite approach or departure.
-    #[error("viaduct field `{field}` must be zero or positive and finite, got {value}")]
+    #[error(
+        "viaduct field `{field}` must be zero or positive and finite, got {}",
+        Sig(*.value)
+    )]
     Length {
         /// Field name.
         field: &'static str,

@@ -8,6 +8,7 @@
 use std::path::PathBuf;
 
 use kane_core::StaticLoads;
+use kane_core::digits::Sig;
 use kane_core::numeric::LinearVehicle;
 use serde::{Deserialize, Serialize};
 
@@ -33,6 +34,27 @@ pub const MAX_SPANS: usize = 1000;
 /// Longest road a scenario may describe (approach, spans and departure), m. Roughness is
 /// sampled every [`crate::bridge::profile::ROUGHNESS_DX_M`], so this also bounds its memory.
 pub const MAX_ROAD_M: f64 = 100_000.0;
+
+/// Span lengths a scenario may have, m: a simply-supported girder span of a road bridge is
+/// some 10..60 m (the longest about 100 m); outside 1..300 m the value is a slip (mm for m, a
+/// viaduct's length for a span's) and the beam model no road bridge.
+pub const SPAN_LENGTH_M: (f64, f64) = (1.0, 300.0);
+
+/// Deck mass per unit length, kg/m: road girder decks weigh some 5e3..5e4 kg/m; outside
+/// 10..1e6 kg/m the value is a slip (t/m for kg/m).
+pub const MASS_PER_LENGTH_KG_M: (f64, f64) = (10.0, 1.0e6);
+
+/// Flexural rigidity of a span, N m^2: road girders have some 1e9..1e12; outside 1e6..1e14 the
+/// value is a slip (kN m^2 or N mm^2 for N m^2).
+pub const FLEXURAL_RIGIDITY_NM2: (f64, f64) = (1.0e6, 1.0e14);
+
+/// Highest speed a scenario may have, km/h: twice the fastest legal truck speed (and beyond
+/// the paper's 140 km/h); faster is a slip (m/s or mph would be slower, so mostly a digit).
+pub const MAX_SPEED_KMH: f64 = 300.0;
+
+/// Most modes per span: the 200th mode of a 28 m span is at 40 000 times the first frequency,
+/// far beyond anything a vehicle excites, and the cost grows with the count.
+pub const MAX_MODES: usize = 200;
 
 /// A crossing scenario. Every field has the default of `vbi run`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -227,8 +249,35 @@ fn positive(name: &'static str, v: f64) -> Result<(), ScenarioError> {
     if v.is_finite() && v > 0.0 {
         Ok(())
     } else {
-        Err(field(name, format!("must be positive and finite, got {v}")))
+        Err(field(
+            name,
+            format!("must be positive and finite, got {}", Sig(v)),
+        ))
     }
+}
+
+/// `v` is positive, finite and within `(lo, hi)` `unit`, the range of `what`, else an error
+/// naming the field.
+fn within(
+    name: &'static str,
+    v: f64,
+    (lo, hi): (f64, f64),
+    unit: &str,
+    what: &str,
+) -> Result<(), ScenarioError> {
+    positive(name, v)?;
+    if v < lo || v > hi {
+        return Err(field(
+            name,
+            format!(
+                "{} {unit} is outside {}..{} {unit}, {what}",
+                Sig(v),
+                Sig(lo),
+                Sig(hi)
+            ),
+        ));
+    }
+    Ok(())
 }
 
 impl Scenario {
@@ -250,8 +299,10 @@ impl Scenario {
             .unwrap_or_else(|| vec![self.span_length_m; self.spans])
     }
 
-    /// Check every field that does not need the vehicle.
+    /// Check every field that does not need the vehicle: each is finite, of the right sign,
+    /// and within the bounds of a road bridge ([`SPAN_LENGTH_M`], [`MAX_SPEED_KMH`] ...).
     pub fn validate(&self) -> Result<(), ScenarioError> {
+        const SPANS: &str = "the range of simply-supported road bridge spans";
         if self.span_lengths_m.is_none() {
             if self.spans == 0 {
                 return Err(field("spans", "must be at least 1"));
@@ -262,7 +313,13 @@ impl Scenario {
                     format!("{} is more than {MAX_SPANS}", self.spans),
                 ));
             }
-            positive("span_length_m", self.span_length_m)?;
+            within(
+                "span_length_m",
+                self.span_length_m,
+                SPAN_LENGTH_M,
+                "m",
+                SPANS,
+            )?;
         } else {
             let l = self.lengths();
             if l.is_empty() {
@@ -275,24 +332,52 @@ impl Scenario {
                 ));
             }
             for v in l {
-                positive("span_lengths_m", v)?;
+                within("span_lengths_m", v, SPAN_LENGTH_M, "m", SPANS)?;
             }
         }
-        positive("mass_per_length_kg_m", self.mass_per_length_kg_m)?;
-        positive("flexural_rigidity_nm2", self.flexural_rigidity_nm2)?;
+        within(
+            "mass_per_length_kg_m",
+            self.mass_per_length_kg_m,
+            MASS_PER_LENGTH_KG_M,
+            "kg/m",
+            "the range of road bridge decks",
+        )?;
+        within(
+            "flexural_rigidity_nm2",
+            self.flexural_rigidity_nm2,
+            FLEXURAL_RIGIDITY_NM2,
+            "N m^2",
+            "the range of road bridge girders",
+        )?;
         positive("speed_kmh", self.speed_kmh)?;
+        if self.speed_kmh > MAX_SPEED_KMH {
+            return Err(field(
+                "speed_kmh",
+                format!(
+                    "{} km/h is faster than {} km/h, which no truck reaches",
+                    Sig(self.speed_kmh),
+                    Sig(MAX_SPEED_KMH)
+                ),
+            ));
+        }
         if self.modes == 0 {
             return Err(field("modes", "must be at least 1"));
         }
-        if self.modes > 200 {
-            return Err(field("modes", format!("{} is more than 200", self.modes)));
+        if self.modes > MAX_MODES {
+            return Err(field(
+                "modes",
+                format!("{} is more than {MAX_MODES}", self.modes),
+            ));
         }
         if self.damping.is_none()
             && !(self.damping_ratio.is_finite() && (0.0..1.0).contains(&self.damping_ratio))
         {
             return Err(field(
                 "damping_ratio",
-                format!("must lie in [0, 1), got {}", self.damping_ratio),
+                format!(
+                    "must lie in [0, 1) (1 is critical damping: no vibration at all), got {}",
+                    Sig(self.damping_ratio)
+                ),
             ));
         }
         for (name, v) in [
@@ -300,7 +385,10 @@ impl Scenario {
             ("departure_m", self.departure_m),
         ] {
             if !(v.is_finite() && v >= 0.0) {
-                return Err(field(name, format!("must be zero or positive, got {v}")));
+                return Err(field(
+                    name,
+                    format!("must be zero or positive, got {}", Sig(v)),
+                ));
             }
         }
         let road = self.lengths().iter().sum::<f64>() + self.approach_m + self.departure_m;
@@ -316,7 +404,11 @@ impl Scenario {
             };
             return Err(field(
                 name,
-                format!("the road would be {road:e} m long, more than {MAX_ROAD_M} m"),
+                format!(
+                    "the road would be {} m long, more than {} m",
+                    Sig(road),
+                    Sig(MAX_ROAD_M)
+                ),
             ));
         }
         if let Some(h) = self.hog_mm {
@@ -327,8 +419,10 @@ impl Scenario {
                 return Err(field(
                     "hog_mm",
                     format!(
-                        "{h} mm makes no sense for a {lmin} m span (|hog| must be at most L/100 = {} mm)",
-                        lmin * 10.0
+                        "{} mm makes no sense for a {} m span (|hog| must be at most L/100 = {} mm)",
+                        Sig(h),
+                        Sig(lmin),
+                        Sig(lmin * 10.0)
                     ),
                 ));
             }
@@ -459,8 +553,9 @@ impl Scenario {
     /// histories if `history`), cross the equivalent single span unless the viaduct has one
     /// span, and form the VAF.
     pub fn run(&self, history: bool) -> Result<ScenarioRun, RunError> {
-        let (vehicle, loads) =
-            vehicle::resolve(&self.vehicle, self.static_loads).map_err(ScenarioError::from)?;
+        let (vehicle, loads, warnings) =
+            vehicle::resolve_with_warnings(&self.vehicle, self.static_loads)
+                .map_err(ScenarioError::from)?;
         let scenario = Scenario {
             static_loads: Some(loads),
             ..self.clone()
@@ -480,7 +575,7 @@ impl Scenario {
             scenario,
             crossing,
             single_span_daf,
-            warnings: Vec::new(),
+            warnings,
         })
     }
 
@@ -585,5 +680,91 @@ mod tests {
         }
         let e = Scenario::from_ron("(spanz: 3)").unwrap_err().to_string();
         assert!(e.contains("spanz"), "{e}");
+    }
+
+    #[test]
+    fn absurd_but_finite_fields_are_refused_with_their_bounds() {
+        let cases: Vec<(Scenario, &str)> = vec![
+            (
+                Scenario {
+                    span_length_m: 1e-9,
+                    ..Default::default()
+                },
+                "scenario field `span_length_m`: 1e-09 m is outside 1..300 m",
+            ),
+            (
+                Scenario {
+                    span_lengths_m: Some(vec![28.0, 1e9]),
+                    ..Default::default()
+                },
+                "scenario field `span_lengths_m`: 1e+09 m is outside 1..300 m",
+            ),
+            (
+                Scenario {
+                    mass_per_length_kg_m: 19.929,
+                    flexural_rigidity_nm2: 6.6e10,
+                    ..Default::default()
+                },
+                "",
+            ),
+            (
+                Scenario {
+                    mass_per_length_kg_m: 1.9929,
+                    ..Default::default()
+                },
+                "scenario field `mass_per_length_kg_m`: 1.993 kg/m is outside 10..1e+06 kg/m",
+            ),
+            (
+                Scenario {
+                    flexural_rigidity_nm2: 6.6e19,
+                    ..Default::default()
+                },
+                "scenario field `flexural_rigidity_nm2`: 6.6e+19 N m^2 is outside 1e+06..1e+14 N m^2",
+            ),
+            (
+                Scenario {
+                    speed_kmh: 1e4,
+                    ..Default::default()
+                },
+                "scenario field `speed_kmh`: 10000 km/h is faster than 300 km/h",
+            ),
+            (
+                Scenario {
+                    modes: 1_000_000_000,
+                    ..Default::default()
+                },
+                "scenario field `modes`: 1000000000 is more than 200",
+            ),
+            (
+                Scenario {
+                    damping_ratio: 1.0,
+                    ..Default::default()
+                },
+                "scenario field `damping_ratio`: must lie in [0, 1)",
+            ),
+            (
+                Scenario {
+                    approach_m: 1e9,
+                    ..Default::default()
+                },
+                "scenario field `approach_m`: the road would be 1e+09 m long, more than 100000 m",
+            ),
+            (
+                Scenario {
+                    flexural_rigidity_nm2: -5e-300,
+                    ..Default::default()
+                },
+                "scenario field `flexural_rigidity_nm2`: must be positive and finite, got -5e-300",
+            ),
+        ];
+        for (s, want) in cases {
+            match s.validate() {
+                Ok(()) => assert!(want.is_empty(), "accepted, expected {want}"),
+                Err(e) => {
+                    let e = e.to_string();
+                    assert!(!want.is_empty() && e.starts_with(want), "{e}");
+                }
+            }
+        }
     }
 }
