@@ -71,7 +71,8 @@ fn static_loads_read_from_old_files_and_written_back_as_they_were() {
     assert_eq!(own.static_loads, None);
     assert_eq!(Scenario::from_ron(&own.to_ron()).unwrap(), own);
     // The paper's study files (written before the field became optional) read and write back
-    // to the same text, so their cases keep their identities and their data stay valid.
+    // to the same text, so their cases keep their identities and their data stay valid. They
+    // say `roughness_joints: Independent`, the paper's roughness (its Sec. 5).
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../docs/results/data");
     let mut n = 0;
     for e in std::fs::read_dir(dir).unwrap() {
@@ -85,4 +86,34 @@ fn static_loads_read_from_old_files_and_written_back_as_they_were() {
         }
     }
     assert_eq!(n, 7);
+}
+
+#[test]
+fn a_run_with_given_loads_off_the_mass_carries_a_warning() {
+    // The paper's SA6 with its Table 1 loads (1.7 % more than its Table 2 masses): the run
+    // succeeds and says so; with its equilibrium loads it has nothing to say about loads.
+    let run = |loads| {
+        Scenario {
+            vehicle: "sa6".into(),
+            static_loads: Some(loads),
+            spans: 1,
+            ..Scenario::default()
+        }
+        .run(false)
+        .unwrap()
+    };
+    let given = run(StaticLoads::Given);
+    let subjects: Vec<&str> = given.warnings.iter().map(|w| w.subject.as_str()).collect();
+    assert!(
+        subjects.contains(&"vehicle `sa6`: axle_loads_kg"),
+        "{subjects:?}"
+    );
+    let own = run(StaticLoads::Equilibrium);
+    assert!(
+        own.warnings
+            .iter()
+            .all(|w| !w.subject.contains("axle_loads_kg")),
+        "{:?}",
+        own.warnings
+    );
 }
