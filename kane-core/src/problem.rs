@@ -96,7 +96,7 @@ impl fmt::Display for Place {
 /// The physical ranges ([`Range::Mass`] ... [`Range::Gravity`]) are wide: each admits every
 /// road vehicle by two orders of magnitude or more and refuses what can only be a slip (a unit
 /// typed wrong, an exponent too many), so that the field is named before a matrix built from it
-/// fails, or silently gives a wrong number. `docs/concepts.md` lists them with their reasons.
+/// fails, or silently gives a wrong number. `docs/cli.md` (Limits) lists them with their reasons.
 #[derive(Copy, Clone, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum Range {
     /// `x > 0`, finite.

@@ -100,6 +100,51 @@ fn superposition_equals_direct_runs() {
     }
 }
 
+/// A batch runs the road its scenarios choose: with a step at every joint
+/// (`roughness_joints: Independent`) the superposed roughness crossings equal direct runs of
+/// that road, not of the continuous default.
+#[test]
+fn superposition_keeps_the_roughness_joints() {
+    use vbi_solver::bridge::profile::RoughnessJoints;
+    let v = vehicle("sa5");
+    let mut cases = Vec::new();
+    for seed in [3u64, 4] {
+        for hog in [0.0, 30.0] {
+            cases.push(Scenario {
+                vehicle: "sa5".into(),
+                spans: 3,
+                span_length_m: 16.0,
+                speed_kmh: 100.0,
+                hog_mm: Some(hog),
+                roughness: Some(IsoClass::C),
+                roughness_joints: RoughnessJoints::Independent,
+                seed,
+                ..Scenario::default()
+            });
+        }
+    }
+    assert_eq!(plan(&cases), Mode::Superpose);
+    let b = run_group(&cases, &v, Mode::Superpose).unwrap();
+    for (c, spans) in cases.iter().zip(&b.case_results) {
+        let d = direct(c, &v).unwrap();
+        assert_same(
+            spans,
+            &d.span_results,
+            &format!("independent seed {} hog {:?}", c.seed, c.hog_mm),
+        );
+    }
+    // And the two roads differ, so the comparison above could fail.
+    let continuous = Scenario {
+        roughness_joints: RoughnessJoints::Continuous,
+        ..cases[0].clone()
+    };
+    let (a, c) = (
+        direct(&cases[0], &v).unwrap().span_results[1].daf,
+        direct(&continuous, &v).unwrap().span_results[1].daf,
+    );
+    assert!((a - c).abs() > 1e-6, "independent {a} vs continuous {c}");
+}
+
 /// The viaducts of 1..4 spans from one 4-span crossing with branches equal direct runs, on a
 /// smooth and a Class B road.
 #[test]
