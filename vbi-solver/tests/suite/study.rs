@@ -109,7 +109,7 @@ fn superposition_keeps_the_roughness_joints() {
     let v = vehicle("sa5");
     let mut cases = Vec::new();
     for seed in [3u64, 4] {
-        for hog in [0.0, 30.0] {
+        for hog in [0.0, 30.0, 60.0] {
             cases.push(Scenario {
                 vehicle: "sa5".into(),
                 spans: 3,
