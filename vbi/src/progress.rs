@@ -65,3 +65,47 @@ impl Progress for SweepProgress {
         }
     }
 }
+
+/// Steps of one crossing above which `vbi run` shows its progress (about a second of the
+/// fast stepper and more).
+pub const CROSSING_PROGRESS_STEPS: usize = 1_000_000;
+
+/// The progress of the crossings of `vbi run` on stderr: an indicatif bar of steps, shown only
+/// when stderr is a terminal and the crossing is long ([`CROSSING_PROGRESS_STEPS`]). Each run
+/// of the step check gets its own bar.
+#[derive(Default)]
+pub struct CrossingProgress {
+    bar: Option<indicatif::ProgressBar>,
+}
+
+impl CrossingProgress {
+    /// Show `step` of `steps`.
+    pub fn show(&mut self, step: usize, steps: usize) {
+        if steps < CROSSING_PROGRESS_STEPS || !std::io::stderr().is_terminal() {
+            return;
+        }
+        let fresh = self
+            .bar
+            .as_ref()
+            .is_none_or(|b| b.length() != Some(steps as u64));
+        if fresh {
+            if let Some(b) = self.bar.take() {
+                b.finish_and_clear();
+            }
+            let b = indicatif::ProgressBar::new(steps as u64);
+            if let Ok(st) = indicatif::ProgressStyle::with_template(
+                "{bar:40} {pos}/{len} steps  elapsed {elapsed}  ETA {eta}",
+            ) {
+                b.set_style(st);
+            }
+            self.bar = Some(b);
+        }
+        if let Some(b) = &self.bar {
+            b.set_position(step as u64);
+            if step >= steps {
+                b.finish_and_clear();
+                self.bar = None;
+            }
+        }
+    }
+}

@@ -2,6 +2,7 @@
 //! its time integration and the responses (DAF per span, VAF).
 
 pub mod coupling;
+pub mod history;
 pub mod integrate;
 pub mod response;
 pub mod scenario;

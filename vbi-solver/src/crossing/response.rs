@@ -20,6 +20,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::bridge::span::{deflection_influence, moment_influence};
 use crate::crossing::coupling::CoupledSystem;
+pub use crate::crossing::history::History;
+use crate::crossing::history::{Layout, Observer, PROGRESS_EVERY, Sample, Unobserved};
 use crate::crossing::integrate::{
     FastStepper, IntegrationError, Newmark, State, Stepper, default_dt,
 };
@@ -280,61 +282,6 @@ pub struct SpanResult {
     pub max_abs_acceleration: f64,
 }
 
-/// Time histories of a crossing, one column per quantity, preallocated.
-#[derive(Clone, Debug, Default)]
-pub struct History {
-    /// Time, s.
-    pub time: Vec<f64>,
-    /// Midspan moment per span, N m: `moment[k][n]`.
-    pub moment: Vec<Vec<f64>>,
-    /// Midspan deflection per span, m.
-    pub deflection: Vec<Vec<f64>>,
-    /// Midspan acceleration per span, m/s^2.
-    pub acceleration: Vec<Vec<f64>>,
-    /// Tyre forces on the deck, N: `tyre_force[i][n]`.
-    pub tyre_force: Vec<Vec<f64>>,
-    /// Vehicle DOFs: `vehicle[j][n]`.
-    pub vehicle: Vec<Vec<f64>>,
-    /// Vehicle DOF names.
-    pub vehicle_names: Vec<String>,
-    /// Tyre (axle) names.
-    pub tyre_names: Vec<String>,
-}
-
-impl History {
-    /// Write as CSV: `t_s`, then per span `M{k}_nm,y{k}_m,a{k}_ms2`, per tyre `F{i}_{axle}_n`,
-    /// per vehicle DOF its name.
-    pub fn write_csv(&self, w: &mut impl std::io::Write) -> std::io::Result<()> {
-        let mut head = vec!["t_s".to_string()];
-        for k in 0..self.moment.len() {
-            head.push(format!("M{}_nm", k + 1));
-            head.push(format!("y{}_m", k + 1));
-            head.push(format!("a{}_ms2", k + 1));
-        }
-        for (i, n) in self.tyre_names.iter().enumerate() {
-            head.push(format!("F{}_{}_n", i + 1, n));
-        }
-        head.extend(self.vehicle_names.iter().cloned());
-        writeln!(w, "{}", head.join(","))?;
-        for n in 0..self.time.len() {
-            let mut row = vec![format!("{}", self.time[n])];
-            for k in 0..self.moment.len() {
-                row.push(format!("{:e}", self.moment[k][n]));
-                row.push(format!("{:e}", self.deflection[k][n]));
-                row.push(format!("{:e}", self.acceleration[k][n]));
-            }
-            for f in &self.tyre_force {
-                row.push(format!("{:e}", f[n]));
-            }
-            for q in &self.vehicle {
-                row.push(format!("{:e}", q[n]));
-            }
-            writeln!(w, "{}", row.join(","))?;
-        }
-        Ok(())
-    }
-}
-
 /// Options of a crossing.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct CrossingOptions {
@@ -359,6 +306,25 @@ impl Default for CrossingOptions {
     }
 }
 
+/// The least and largest force of one tyre on the road over a crossing (static load plus
+/// dynamic part), and whether it lifted off.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TyreForces {
+    /// The vehicle's name.
+    pub vehicle: String,
+    /// The tyre's axle.
+    pub axle: String,
+    /// Its static load, N.
+    pub static_load_n: f64,
+    /// Least total force, N (compression positive).
+    pub min_force_n: f64,
+    /// Largest total force, N.
+    pub max_force_n: f64,
+    /// Whether the force became tensile: the linear model then holds the tyre glued to the
+    /// road, which a real tyre is not, so the response after that instant is not physical.
+    pub lift_off: bool,
+}
+
 /// Result of a crossing.
 #[derive(Clone, Debug)]
 pub struct Crossing {
@@ -368,7 +334,9 @@ pub struct Crossing {
     pub dt: f64,
     /// Number of steps.
     pub steps: usize,
-    /// Histories when requested.
+    /// Least and largest force of every tyre, the vehicle's tyre order.
+    pub tyres: Vec<TyreForces>,
+    /// Histories when requested ([`CrossingOptions::history`] with [`cross`] or [`run`]).
     pub history: Option<History>,
 }
 
@@ -380,12 +348,28 @@ impl Crossing {
             .map(|s| s.daf)
             .fold(f64::NEG_INFINITY, f64::max)
     }
+
+    /// The tyres that lifted off.
+    pub fn lifted_tyres(&self) -> impl Iterator<Item = &TyreForces> {
+        self.tyres.iter().filter(|t| t.lift_off)
+    }
 }
 
 /// Viaduct amplification factor (paper Eq. 45): the largest span DAF over the DAF of the
 /// equivalent single span.
 pub fn vaf(viaduct: &Crossing, single_span_daf: f64) -> f64 {
     viaduct.max_daf() / single_span_daf
+}
+
+/// Why an observed crossing ([`cross_observed`]) stopped.
+#[derive(Debug, thiserror::Error)]
+pub enum CrossError {
+    /// The integration failed.
+    #[error(transparent)]
+    Integration(#[from] IntegrationError),
+    /// The observer could not take a sample (writing the history).
+    #[error("writing the time history")]
+    History(#[source] std::io::Error),
 }
 
 /// Drive the vehicle across with the `FastStepper` and collect peaks (and histories).
@@ -395,32 +379,76 @@ pub fn cross(sys: &CoupledSystem, opts: &CrossingOptions) -> Result<Crossing, In
     run(sys, &mut stepper, opts)
 }
 
-/// Drive any [`Stepper`] to the end of the run and collect peaks (and histories).
+/// [`cross`] watched by `obs` (histories streamed to it, progress), without in-memory
+/// histories whatever [`CrossingOptions::history`] says.
+pub fn cross_observed(
+    sys: &CoupledSystem,
+    opts: &CrossingOptions,
+    obs: &mut dyn Observer,
+) -> Result<Crossing, CrossError> {
+    let dt = opts.dt.unwrap_or_else(|| default_dt(sys));
+    let mut stepper = FastStepper::new(sys, opts.newmark, dt)?;
+    run_observed(sys, &mut stepper, opts.static_method, obs)
+}
+
+/// Drive any [`Stepper`] to the end of the run and collect peaks (and, with
+/// [`CrossingOptions::history`], histories in memory).
 pub fn run(
     sys: &CoupledSystem,
     stepper: &mut dyn Stepper,
     opts: &CrossingOptions,
 ) -> Result<Crossing, IntegrationError> {
+    let unwrap = |r: Result<Crossing, CrossError>| {
+        r.map_err(|e| match e {
+            CrossError::Integration(e) => e,
+            // Neither observer below ever fails to take a sample.
+            CrossError::History(e) => unreachable!("in-memory history: {e}"),
+        })
+    };
+    if opts.history {
+        let mut h = History::default();
+        let mut c = unwrap(run_observed(sys, stepper, opts.static_method, &mut h))?;
+        c.history = Some(h);
+        Ok(c)
+    } else {
+        unwrap(run_observed(
+            sys,
+            stepper,
+            opts.static_method,
+            &mut Unobserved,
+        ))
+    }
+}
+
+/// Drive any [`Stepper`] to the end of the run, collect peaks and tyre force extremes, and
+/// hand every instant to `obs` if it [`Observer::records`].
+pub fn run_observed(
+    sys: &CoupledSystem,
+    stepper: &mut dyn Stepper,
+    static_method: StaticMethod,
+    obs: &mut dyn Observer,
+) -> Result<Crossing, CrossError> {
     let dt = stepper.dt();
     let steps = (sys.duration() / dt).ceil() as usize;
     let ns = sys.viaduct.len();
-    let probes = MidspanProbes::new(sys, opts.static_method);
+    let nt = sys.tyres();
+    let nv = sys.vehicle_dofs();
+    let probes = MidspanProbes::new(sys, static_method);
     let mut max_m = vec![f64::NEG_INFINITY; ns];
     let mut max_y = vec![f64::NEG_INFINITY; ns];
     let mut max_a = vec![0.0f64; ns];
-    let mut hist = opts.history.then(|| {
-        let col = || Vec::with_capacity(steps + 1);
-        History {
-            time: col(),
-            moment: (0..ns).map(|_| col()).collect(),
-            deflection: (0..ns).map(|_| col()).collect(),
-            acceleration: (0..ns).map(|_| col()).collect(),
-            tyre_force: (0..sys.tyres()).map(|_| col()).collect(),
-            vehicle: (0..sys.vehicle_dofs()).map(|_| col()).collect(),
-            vehicle_names: sys.vehicle.dofs.clone(),
+    let mut fmin = vec![f64::INFINITY; nt];
+    let mut fmax = vec![f64::NEG_INFINITY; nt];
+    let records = obs.records();
+    if records {
+        obs.begin(&Layout {
+            spans: ns,
             tyre_names: sys.vehicle.tyres.iter().map(|c| c.axle.clone()).collect(),
-        }
-    });
+            vehicle_names: sys.vehicle.dofs.clone(),
+        })
+        .map_err(CrossError::History)?;
+    }
+    let mut mid = vec![Midspan::default(); if records { ns } else { 0 }];
     // An inactive span (not reached, or retired) records zeros; without histories one record
     // of them is enough, so such a span costs nothing after its first.
     let mut zeros_recorded = vec![false; ns];
@@ -428,11 +456,12 @@ pub fn run(
                       max_m: &mut [f64],
                       max_y: &mut [f64],
                       max_a: &mut [f64],
-                      hist: &mut Option<History>| {
+                      obs: &mut dyn Observer|
+     -> Result<(), CrossError> {
         for k in 0..ns {
             let r = if st.span_active[k] {
                 probes.eval(k, st)
-            } else if hist.is_none() && zeros_recorded[k] {
+            } else if !records && zeros_recorded[k] {
                 continue;
             } else {
                 zeros_recorded[k] = true;
@@ -441,35 +470,33 @@ pub fn run(
             max_m[k] = max_m[k].max(r.moment);
             max_y[k] = max_y[k].max(-r.deflection);
             max_a[k] = max_a[k].max(r.acceleration.abs());
-            if let Some(h) = hist.as_mut() {
-                h.moment[k].push(r.moment);
-                h.deflection[k].push(r.deflection);
-                h.acceleration[k].push(r.acceleration);
+            if records {
+                mid[k] = r;
             }
         }
-        if let Some(h) = hist.as_mut() {
-            h.time.push(st.time);
-            for (i, f) in st.tyre_forces.iter().enumerate() {
-                h.tyre_force[i].push(*f);
-            }
-            for j in 0..h.vehicle.len() {
-                h.vehicle[j].push(st.u[j]);
-            }
+        // A few tyres: the extremes of their forces cost a compare each per step.
+        for ((lo, hi), &f) in fmin.iter_mut().zip(fmax.iter_mut()).zip(st.tyre_forces) {
+            *lo = lo.min(f);
+            *hi = hi.max(f);
         }
+        if records {
+            obs.sample(&Sample {
+                time: st.time,
+                midspan: &mid,
+                tyre_forces: st.tyre_forces,
+                vehicle: &st.u[..nv],
+            })
+            .map_err(CrossError::History)?;
+        }
+        Ok(())
     };
-    record(
-        &stepper.state(),
-        &mut max_m,
-        &mut max_y,
-        &mut max_a,
-        &mut hist,
-    );
+    record(&stepper.state(), &mut max_m, &mut max_y, &mut max_a, obs)?;
     // Without histories, a span the vehicle has left is retired once its free vibration can no
     // longer raise any recorded peak: with no load on it, the modal energy
     // (eta'^2 + w^2 eta^2)/2 does not grow (zeta >= 0), so |eta_j| <= A_j = sqrt(eta_j^2 +
     // (eta_j'/w_j)^2) for ever after, the moment is bounded by sum |m_j| A_j, the deflection by
     // sum |phi_j| A_j and the acceleration by sum |phi_j| w_j^2 (1 + 2 zeta_j) A_j.
-    let retire = !opts.history;
+    let retire = !records;
     let rear = sys
         .vehicle
         .tyres
@@ -478,10 +505,13 @@ pub fn run(
         .fold(0.0, f64::max);
     let mut retired = vec![false; ns];
     let mut to_retire = Vec::with_capacity(ns);
-    for _ in 0..steps {
+    for n in 0..steps {
         stepper.step()?;
         let st = stepper.state();
-        record(&st, &mut max_m, &mut max_y, &mut max_a, &mut hist);
+        record(&st, &mut max_m, &mut max_y, &mut max_a, obs)?;
+        if n % PROGRESS_EVERY == 0 {
+            obs.progress(n, steps);
+        }
         if retire && st.step.is_multiple_of(16) {
             let x_rear = sys.start_x + sys.speed * st.time - rear;
             for k in 0..ns {
@@ -503,13 +533,14 @@ pub fn run(
             }
         }
     }
+    obs.progress(steps, steps);
     // Equal consecutive spans have equal static peaks: compute once.
     let mut statics: Vec<(f64, f64)> = Vec::with_capacity(ns);
     for k in 0..ns {
         if k > 0 && sys.viaduct.span_models[k].span == sys.viaduct.span_models[k - 1].span {
             statics.push(statics[k - 1]);
         } else {
-            statics.push(static_peaks(sys, k, opts.static_method));
+            statics.push(static_peaks(sys, k, static_method));
         }
     }
     let spans = (0..ns)
@@ -527,10 +558,25 @@ pub fn run(
             }
         })
         .collect();
+    let tyres = sys
+        .vehicle
+        .tyres
+        .iter()
+        .enumerate()
+        .map(|(i, c)| TyreForces {
+            vehicle: sys.vehicle.name.clone(),
+            axle: c.axle.clone(),
+            static_load_n: c.static_load_n,
+            min_force_n: fmin[i],
+            max_force_n: fmax[i],
+            lift_off: fmin[i] < 0.0,
+        })
+        .collect();
     Ok(Crossing {
         span_results: spans,
         dt,
         steps,
-        history: hist,
+        tyres,
+        history: None,
     })
 }

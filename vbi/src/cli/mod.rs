@@ -128,6 +128,7 @@ impl CliError {
             CliError::File(_) => 1,
             CliError::Numerical { .. } => 3,
             CliError::Run(RunError::Scenario(_)) => 2,
+            CliError::Run(RunError::History(_)) => 1,
             CliError::Run(RunError::Integration(e)) | CliError::Integration(e) => integration(e),
             CliError::Sweep(SweepError::Case { .. }) => 3,
             CliError::Sweep(SweepError::Io(_)) => 1,

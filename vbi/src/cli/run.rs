@@ -6,9 +6,16 @@ use clap::Args;
 use kane_core::StaticLoads;
 
 use super::CliError;
+use std::io::Write;
 use vbi_solver::bridge::profile::{IsoClass, parse_surface};
 use vbi_solver::crossing::response::StaticMethod;
-use vbi_solver::crossing::scenario::{Scenario, ScenarioRun};
+
+use kane_core::digits::Sig;
+use vbi_solver::crossing::history::{HistoryCsv, Layout, Observer, Sample};
+use vbi_solver::crossing::scenario::{RunError, Scenario, ScenarioRun};
+use vbi_solver::files::AtomicFile;
+
+use crate::progress::CrossingProgress;
 
 /// Arguments of `vbi run`. Without options: the embedded default scenario (B-double, 15 spans
 /// of 28 m, 100 km/h, hog L/400, smooth road).
@@ -132,42 +139,99 @@ impl RunArgs {
     }
 }
 
+/// What `vbi run` watches a crossing with: the history streamed to its file (when asked),
+/// and the progress of long crossings.
+struct RunObserver {
+    /// The history's file as the user named it.
+    path: Option<PathBuf>,
+    /// The history of the current run, written to a temporary file that becomes `path` only
+    /// on commit; a run repeated at a finer step starts a new one (the old one is removed).
+    csv: Option<HistoryCsv<AtomicFile>>,
+    progress: CrossingProgress,
+}
+
+impl Observer for RunObserver {
+    fn records(&self) -> bool {
+        self.path.is_some()
+    }
+
+    fn begin(&mut self, layout: &Layout) -> std::io::Result<()> {
+        self.csv = None;
+        if let Some(p) = &self.path {
+            let file = AtomicFile::create(p).map_err(std::io::Error::other)?;
+            let mut csv = HistoryCsv::new(file);
+            csv.begin(layout)?;
+            self.csv = Some(csv);
+        }
+        Ok(())
+    }
+
+    fn sample(&mut self, s: &Sample<'_>) -> std::io::Result<()> {
+        match &mut self.csv {
+            Some(c) => c.sample(s),
+            None => Ok(()),
+        }
+    }
+
+    fn progress(&mut self, step: usize, steps: usize) {
+        self.progress.show(step, steps);
+    }
+}
+
 /// `vbi run`.
 pub(crate) fn run(args: RunArgs) -> Result<(), CliError> {
+    let scenario = args.scenario()?;
+    if let Some(p) = &args.history {
+        // Refuse a target that cannot be written before the crossing runs.
+        vbi_solver::files::output_target(p)?;
+    }
+    let mut obs = RunObserver {
+        path: args.history.clone(),
+        csv: None,
+        progress: CrossingProgress::default(),
+    };
+    let history_error = |source| match &args.history {
+        Some(p) => CliError::Write {
+            path: p.display().to_string(),
+            source,
+        },
+        None => CliError::Io(source),
+    };
     let ScenarioRun {
         scenario: s,
         crossing: main,
         single_span_daf: single,
         vaf,
+        step_check,
         warnings,
-    } = args.scenario()?.run(args.history.is_some())?;
+    } = scenario.run_observed(&mut obs).map_err(|e| match e {
+        RunError::History(source) => history_error(source),
+        e => CliError::Run(e),
+    })?;
+    if let Some(csv) = obs.csv.take() {
+        csv.into_inner().commit()?;
+    }
     for w in &warnings {
         eprintln!("warning: {w}");
     }
-    if let (Some(path), Some(h)) = (&args.history, &main.history) {
-        let f = std::fs::File::create(path).map_err(|source| CliError::Write {
-            path: path.display().to_string(),
-            source,
-        })?;
-        let mut w = std::io::BufWriter::new(f);
-        h.write_csv(&mut w)?;
-    }
+    let mut out = std::io::stdout().lock();
     if args.json {
-        let out = serde_json::json!({
+        let json = serde_json::json!({
             "scenario": s,
             "dt_s": main.dt,
             "steps": main.steps,
+            "step_check": step_check,
             "spans": main.span_results,
             "single_span_daf": single,
             "vaf": vaf,
+            "tyres": main.tyres,
             "warnings": warnings,
         });
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&out).map_err(std::io::Error::other)?
-        );
+        let text = serde_json::to_string_pretty(&json).map_err(std::io::Error::other)?;
+        writeln!(out, "{text}")?;
     } else {
-        println!(
+        writeln!(
+            out,
             "# {} over {} span(s) at {} km/h, hog {}, roughness {}, damping {}, {} modes, dt {:.3e} s, static {:?}, loads {:?}",
             s.vehicle,
             s.lengths().len(),
@@ -182,19 +246,48 @@ pub(crate) fn run(args: RunArgs) -> Result<(), CliError> {
             main.dt,
             s.static_method,
             s.resolved_static_loads()?,
-        );
-        println!("span  DAF     DAF_defl  M_total_kNm  M_static_kNm");
+        )?;
+        writeln!(
+            out,
+            "# step check: largest DAF change {} against dt {:.3e} s ({}, tolerance {}{})",
+            Sig(step_check.max_daf_change),
+            step_check.compared_dt_s,
+            if step_check.passed() {
+                "passed"
+            } else {
+                "FAILED"
+            },
+            Sig(step_check.tolerance),
+            match step_check.halvings {
+                0 => String::new(),
+                n => format!(", default step halved {n} times"),
+            }
+        )?;
+        writeln!(out, "span  DAF     DAF_defl  M_total_kNm  M_static_kNm")?;
         for r in &main.span_results {
-            println!(
+            writeln!(
+                out,
                 "{:>4}  {:.4}  {:.4}    {:>11.1}  {:>12.1}",
                 r.index,
                 r.daf,
                 r.daf_deflection,
                 r.max_total_moment_nm / 1e3,
                 r.max_static_moment_nm / 1e3
-            );
+            )?;
         }
-        println!("single-span DAF {single:.4}; VAF {vaf:.4}");
+        writeln!(out, "single-span DAF {single:.4}; VAF {vaf:.4}")?;
+        writeln!(out, "tyre  axle          F_min_kN  F_max_kN  lift-off")?;
+        for (i, t) in main.tyres.iter().enumerate() {
+            writeln!(
+                out,
+                "{:>4}  {:<12}  {:>8.1}  {:>8.1}  {}",
+                i + 1,
+                t.axle,
+                t.min_force_n / 1e3,
+                t.max_force_n / 1e3,
+                if t.lift_off { "yes" } else { "no" }
+            )?;
+        }
     }
     Ok(())
 }

@@ -40,6 +40,8 @@ mod lanes;
 pub use dense::DenseStepper;
 pub use fast::FastStepper;
 
+use kane_core::digits::Sig;
+
 use crate::crossing::coupling::CoupledSystem;
 
 /// Newmark-beta parameters.
@@ -80,19 +82,21 @@ impl Newmark {
 /// Why integration cannot start or cannot go on.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum IntegrationError {
-    /// Bad Newmark parameters.
-    #[error("field `{field}` = {value}: {reason}")]
+    /// A parameter the user set (Newmark `beta`, `gamma`, `dt`, or the speed or road that the
+    /// time step cannot resolve in a bounded number of steps) is refused.
+    #[error("field `{field}` = {}: {reason}", Sig(*value))]
     Parameter {
-        /// Field name (`beta`, `gamma`, `dt`).
+        /// Field name (`beta`, `gamma`, `dt`, `speed_kmh`).
         field: &'static str,
-        /// Value given.
+        /// Value given, in the field's own unit.
         value: f64,
         /// Why it is rejected.
         reason: String,
     },
     /// The solution became non-finite.
     #[error(
-        "the solution became non-finite at t = {time:.6} s (step {step}); reduce `dt` or check the model"
+        "the solution became non-finite at t = {} s (step {step}); reduce `dt` or check the model",
+        Sig(*time)
     )]
     NonFinite {
         /// Time, s.
@@ -102,7 +106,9 @@ pub enum IntegrationError {
     },
     /// The solution grew beyond any physical bound.
     #[error(
-        "the solution diverged at t = {time:.6} s (step {step}): |{what}| = {value:e}; reduce `dt` or check the model"
+        "the solution diverged at t = {} s (step {step}): |{what}| = {}; reduce `dt` or check the model",
+        Sig(*time),
+        Sig(*value)
     )]
     Diverged {
         /// Time, s.
@@ -115,7 +121,7 @@ pub enum IntegrationError {
         value: f64,
     },
     /// The effective matrix of a step is not positive definite (a bad model).
-    #[error("the effective system at t = {time:.6} s is not positive definite")]
+    #[error("the effective system at t = {} s is not positive definite", Sig(*time))]
     NotPositiveDefinite {
         /// Time, s.
         time: f64,
@@ -129,6 +135,48 @@ pub const DIVERGENCE_BOUND: f64 = 100.0;
 pub const DEFAULT_DT_FRACTION: f64 = 0.05;
 /// Largest accepted fraction of the governing period for a user time step.
 pub const MAX_DT_FRACTION: f64 = 0.25;
+
+/// Largest distance a tyre may travel in one default step, as a fraction of the shortest span:
+/// 28 mm on the paper's 28 m span, the travel of 1 ms at 100 km/h, where the sampling error of
+/// the DAF peak was measured below 3e-4 (docs/validation.md). The peak of the midspan moment is
+/// a kink of its influence line, so this error grows with the travel per step, not with a
+/// frequency: without this rule 1 ms at 500 km/h was 4.7e-3 off.
+pub const DEFAULT_TRANSIT_FRACTION: f64 = 1.0e-3;
+
+/// Largest distance a tyre may travel in one default step, as a fraction of the shortest
+/// resolved wavelength (see [`resolved_wavelength`]): 100 samples per wavelength.
+pub const DEFAULT_WAVELENGTH_FRACTION: f64 = 0.01;
+
+/// Largest distance a tyre may travel in one step of any time step, as a fraction of the
+/// shortest resolved wavelength: below 20 samples per wavelength the deck under a tyre is
+/// sampled too coarsely to couple it to the highest retained mode, and at a whole span per
+/// step the tyre jumps over the midspan the DAF is measured at (DAF 0 at 1e6 km/h and 1 ms).
+pub const MAX_WAVELENGTH_FRACTION: f64 = 0.05;
+
+/// Most steps one crossing may take. The fast stepper takes about 1-2 µs a step on the
+/// paper's B-double (docs/performance.md), so this is a few minutes; more comes from a typo in
+/// the speed, the time step or the span count (1e-6 km/h gave 1.6e12 steps).
+pub const MAX_STEPS: f64 = 5.0e7;
+
+/// The shortest wavelength of deck deflection that the retained modes resolve along the
+/// road, m: `2 L / m` for span length `L` and `m` modes, capped at `L`, the least over the
+/// spans.
+pub fn resolved_wavelength(sys: &CoupledSystem) -> f64 {
+    sys.viaduct
+        .span_models
+        .iter()
+        .map(|s| s.length() * (2.0 / s.modes() as f64).min(1.0))
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// Shortest span length, m.
+fn shortest_span(sys: &CoupledSystem) -> f64 {
+    sys.viaduct
+        .span_models
+        .iter()
+        .map(|s| s.length())
+        .fold(f64::INFINITY, f64::min)
+}
 
 /// The frequency (Hz) that governs the time step: the largest of the highest vehicle frequency,
 /// the third (or highest retained, if fewer) mode of any span, and the frequency at which the
@@ -154,15 +202,38 @@ pub fn governing_frequency(sys: &CoupledSystem) -> f64 {
 /// (docs/validation.md).
 pub const DEFAULT_DT_MAX: f64 = 1.0e-3;
 
-/// Default time step, s: `min(0.05 / f_c, 1 ms)` (at least 20 steps per period of the governing
-/// frequency, see [`governing_frequency`]).
+/// Default time step, s: the least of `0.05 / f_c` (20 steps per period of the governing
+/// frequency, see [`governing_frequency`]), 1 ms, and the tyre transit rules: a tyre travels at
+/// most [`DEFAULT_TRANSIT_FRACTION`] of the shortest span and [`DEFAULT_WAVELENGTH_FRACTION`] of
+/// the shortest resolved wavelength per step. `Scenario::run` verifies it by a step check.
 pub fn default_dt(sys: &CoupledSystem) -> f64 {
-    (DEFAULT_DT_FRACTION / governing_frequency(sys)).min(DEFAULT_DT_MAX)
+    let transit = (DEFAULT_TRANSIT_FRACTION * shortest_span(sys))
+        .min(DEFAULT_WAVELENGTH_FRACTION * resolved_wavelength(sys))
+        / sys.speed;
+    (DEFAULT_DT_FRACTION / governing_frequency(sys))
+        .min(DEFAULT_DT_MAX)
+        .min(transit)
 }
 
-/// Check `dt` and the Newmark parameters: `dt` positive, at most `0.25 / f_c` (at least 4 steps
-/// per governing period), and within the stability limit of conditionally stable parameters for
-/// the highest frequency of the whole system.
+/// Fastest speed the retained modes resolve, m/s: a tyre must take at least one period of the
+/// highest retained mode `m` of every span to cross its half-wave `L / m`, i.e.
+/// `v <= L f_m / m` (`f_m = m^2 f_1`, so this is `m / 2` times the critical speed `2 L f_1`).
+/// Faster, the load changes quicker than the highest mode can follow: the modes left out are
+/// excited dynamically, which neither the truncated series nor the mode-acceleration
+/// recovery (quasi-static above the last mode) represents.
+pub fn max_resolved_speed(sys: &CoupledSystem) -> f64 {
+    sys.viaduct
+        .span_models
+        .iter()
+        .map(|s| s.length() * s.frequency_hz(s.modes()) / s.modes() as f64)
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// Check `dt`, the speed and the Newmark parameters: `dt` positive, at most `0.25 / f_c` (at
+/// least 4 steps per governing period), within the stability limit of conditionally stable
+/// parameters for the highest frequency of the whole system, with a tyre travel per step of
+/// at most [`MAX_WAVELENGTH_FRACTION`] of the shortest resolved wavelength; the speed at most
+/// [`max_resolved_speed`]; at most [`MAX_STEPS`] steps.
 pub fn check_parameters(
     sys: &CoupledSystem,
     nm: &Newmark,
@@ -186,14 +257,45 @@ pub fn check_parameters(
     if !(dt.is_finite() && dt > 0.0) {
         return Err(bad("dt", dt, "must be positive and finite".into()));
     }
+    let kmh = sys.speed * 3.6;
+    let vmax = max_resolved_speed(sys);
+    if sys.speed > vmax {
+        return Err(bad(
+            "speed_kmh",
+            kmh,
+            format!(
+                "too fast for the retained modes: a tyre would cross the half-wave of the highest \
+                 mode in less than its period, so the modes left out respond dynamically and the \
+                 DAF is not resolved; at most {} km/h, or raise `modes`",
+                Sig(vmax * 3.6)
+            ),
+        ));
+    }
     let fc = governing_frequency(sys);
     if dt > MAX_DT_FRACTION / fc {
         return Err(bad(
             "dt",
             dt,
             format!(
-                "too large for the frequencies involved: at most {:.3e} s (a quarter period of {fc:.2} Hz)",
-                MAX_DT_FRACTION / fc
+                "too large for the frequencies involved: at most {} s (a quarter period of {} Hz)",
+                Sig(MAX_DT_FRACTION / fc),
+                Sig(fc)
+            ),
+        ));
+    }
+    let lambda = resolved_wavelength(sys);
+    if sys.speed * dt > MAX_WAVELENGTH_FRACTION * lambda {
+        return Err(bad(
+            "dt",
+            dt,
+            format!(
+                "too large for {} km/h: a tyre would travel {} m per step, more than {} of the \
+                 shortest resolved wavelength {} m (2 L / modes); at most {} s",
+                Sig(kmh),
+                Sig(sys.speed * dt),
+                Sig(MAX_WAVELENGTH_FRACTION),
+                Sig(lambda),
+                Sig(MAX_WAVELENGTH_FRACTION * lambda / sys.speed)
             ),
         ));
     }
@@ -210,17 +312,32 @@ pub fn check_parameters(
             "dt",
             dt,
             format!(
-                "beyond the stability limit of beta = {}, gamma = {} for {:.1} Hz: at most {:.3e} s",
-                nm.beta,
-                nm.gamma,
-                wmax / (2.0 * std::f64::consts::PI),
-                nm.critical_omega_dt() / wmax
+                "beyond the stability limit of beta = {}, gamma = {} for {} Hz: at most {} s",
+                Sig(nm.beta),
+                Sig(nm.gamma),
+                Sig(wmax / (2.0 * std::f64::consts::PI)),
+                Sig(nm.critical_omega_dt() / wmax)
             ),
         ));
     }
     let steps = sys.duration() / dt;
-    if steps > 5.0e8 {
-        return Err(bad("dt", dt, format!("gives {steps:.2e} steps; too many")));
+    if steps > MAX_STEPS {
+        let road = sys.end_x - sys.start_x;
+        let reason = format!(
+            "the crossing would take {} steps ({} m of road at {} km/h, dt = {} s), too many: \
+             at most {}; check `speed_kmh`, `dt` and the number of spans",
+            Sig(steps),
+            Sig(road),
+            Sig(kmh),
+            Sig(dt),
+            Sig(MAX_STEPS)
+        );
+        // Name what is absurd: the time step if the default one would fit, else the speed.
+        return Err(if sys.duration() / default_dt(sys) <= MAX_STEPS {
+            bad("dt", dt, reason)
+        } else {
+            bad("speed_kmh", kmh, reason)
+        });
     }
     Ok(())
 }

@@ -1,0 +1,180 @@
+//! The time step of a crossing: the default rule, the step check that verifies it, and the
+//! refusal of speeds and steps that the step or the retained modes cannot resolve.
+
+use std::path::PathBuf;
+
+use vbi_solver::crossing::response::cross;
+use vbi_solver::crossing::scenario::{STEP_CHECK_TOLERANCE, Scenario};
+
+/// The B-double's description with every tyre stiffness set to `kt`, written into `dir`.
+fn stiff_b_double(dir: &std::path::Path, kt: f64) -> PathBuf {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../vehicles/ron/b-double.ron"
+    ))
+    .unwrap();
+    let mut out = String::new();
+    for line in text.lines() {
+        if line.trim_start().starts_with("\"k_t_") {
+            let (name, _) = line.split_once(':').unwrap();
+            out.push_str(&format!("{name}: {kt:e},\n"));
+        } else {
+            out.push_str(line);
+            out.push('\n');
+        }
+    }
+    let p = dir.join("stiff.ron");
+    std::fs::write(&p, out).unwrap();
+    p
+}
+
+/// Max DAF of `s` crossed at `dt`.
+fn max_daf_at(s: &Scenario, dt: f64) -> f64 {
+    let mut s = s.clone();
+    s.dt_s = Some(dt);
+    cross(&s.system().unwrap(), &s.options(false))
+        .unwrap()
+        .max_daf()
+}
+
+#[test]
+fn stiff_tyres_default_step_is_halved_until_the_daf_is_converged() {
+    // 1e12 N/m tyres put the axle hop near 6 kHz, nearly undamped (no tyre damping), so it
+    // rings through the whole crossing. The old default step (20 per period of it, 8.3 µs)
+    // gave a max DAF of 1.507 over 3 spans against 1.622 converged, without a word; the step
+    // check halves it until two steps agree within the tolerance.
+    let dir = tempfile::tempdir().unwrap();
+    let s = Scenario {
+        vehicle: stiff_b_double(dir.path(), 1e12).display().to_string(),
+        spans: 3,
+        ..Scenario::default()
+    };
+    let run = s.run(false).unwrap();
+    let check = &run.step_check;
+    assert!(check.passed(), "{check:?}");
+    assert!(check.halvings > 0, "{check:?}");
+    assert!(run.warnings.iter().all(|w| w.subject != "dt"));
+    // Converged reference: two further halvings below the step that ran, which agree with
+    // each other to a fifth of the tolerance (asserted), so the reference is good to that.
+    let (r1, r2) = (
+        max_daf_at(&s, check.dt_s / 2.0),
+        max_daf_at(&s, check.dt_s / 4.0),
+    );
+    assert!((r1 - r2).abs() < STEP_CHECK_TOLERANCE / 5.0, "{r1} {r2}");
+    let daf = run.crossing.max_daf();
+    assert!(
+        (daf - r2).abs() <= STEP_CHECK_TOLERANCE,
+        "DAF {daf} at {} s against {r2} converged",
+        check.dt_s
+    );
+}
+
+#[test]
+fn the_step_check_warns_on_a_coarse_user_step_and_keeps_it() {
+    // The stiff B-double at the old default step, 8.3 µs, set by the user: the DAF moves by
+    // several percent against twice that step.
+    let dir = tempfile::tempdir().unwrap();
+    let s = Scenario {
+        vehicle: stiff_b_double(dir.path(), 1e12).display().to_string(),
+        spans: 1,
+        dt_s: Some(8.3e-6),
+        ..Scenario::default()
+    };
+    let run = s.run(false).unwrap();
+    let check = &run.step_check;
+    assert_eq!(check.dt_s, 8.3e-6, "a user step is kept");
+    assert_eq!(check.halvings, 0);
+    assert!(!check.passed(), "{check:?}");
+    let w = run
+        .warnings
+        .iter()
+        .find(|w| w.subject == "dt")
+        .expect("a dt warning");
+    assert!(w.message.contains("not converged"), "{w}");
+    // The change is the difference of the two runs' DAFs, recomputed here.
+    let other = max_daf_at(&s, check.compared_dt_s);
+    let this = max_daf_at(&s, check.dt_s);
+    assert!(check.max_daf_change >= (this - other).abs() - 1e-12);
+}
+
+#[test]
+fn the_default_step_at_500_kmh_is_within_the_documented_bound() {
+    // The old 1 ms default was 4.7e-3 off at 500 km/h; the transit rule (28 mm per step on
+    // 28 m spans) brings it to the 3e-4 of docs/validation.md. Reference: dt / 4 and dt / 8,
+    // which agree to 1e-4 (asserted).
+    let s = Scenario {
+        spans: 3,
+        speed_kmh: 500.0,
+        ..Scenario::default()
+    };
+    let run = s.run(false).unwrap();
+    assert!(run.step_check.passed(), "{:?}", run.step_check);
+    let dt = run.crossing.dt;
+    let (r1, r2) = (max_daf_at(&s, dt / 4.0), max_daf_at(&s, dt / 8.0));
+    assert!((r1 - r2).abs() < 1e-4, "{r1} {r2}");
+    let err = (run.crossing.max_daf() - r2).abs();
+    assert!(err < 5e-4, "error {err} at dt {dt}");
+}
+
+#[test]
+fn a_speed_beyond_the_retained_modes_is_refused_naming_the_speed() {
+    let e = Scenario {
+        speed_kmh: 1e6,
+        ..Scenario::default()
+    }
+    .run(false)
+    .unwrap_err()
+    .to_string();
+    // (1e6 km/h reaches the library as m/s: `1000000` is the value read back.)
+    assert!(e.contains("`speed_kmh` = 1000000:"), "{e}");
+    assert!(e.contains("modes"), "{e}");
+    // The limit is the half-wave of mode 10 (2.8 m) crossed in its period (1/364.6 Hz):
+    // 1021 m/s = 3675 km/h.
+    assert!(e.contains("3675 km/h"), "{e}");
+    // Just below it runs.
+    Scenario {
+        speed_kmh: 3600.0,
+        spans: 1,
+        ..Scenario::default()
+    }
+    .run(false)
+    .unwrap();
+}
+
+#[test]
+fn a_crawl_is_refused_naming_the_speed_and_the_steps_in_few_digits() {
+    let e = Scenario {
+        speed_kmh: 1e-6,
+        ..Scenario::default()
+    }
+    .run(false)
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("`speed_kmh` = 1e-06"), "{e}");
+    assert!(e.contains("1.594e+12 steps"), "{e}");
+    // Every number with at most four significant digits.
+    assert!(!e.contains("0.0000"), "{e}");
+    // A tiny step at a normal speed names the step.
+    let e = Scenario {
+        dt_s: Some(1e-9),
+        ..Scenario::default()
+    }
+    .run(false)
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("`dt` = 1e-09"), "{e}");
+}
+
+#[test]
+fn a_user_step_that_jumps_a_span_is_refused_naming_dt() {
+    // 1 ms at 3000 km/h: 833 mm a step, more than 5 % of the 5.6 m resolved wavelength.
+    let e = Scenario {
+        speed_kmh: 3000.0,
+        dt_s: Some(1e-3),
+        ..Scenario::default()
+    }
+    .run(false)
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("`dt` = 0.001") && e.contains("per step"), "{e}");
+}
