@@ -1,0 +1,154 @@
+//! `vbi run` and the trust in its numbers: refusals that name the speed, the step check and
+//! the tyre forces in its JSON, and a history file that is complete or absent.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn vbi(args: &[&str], dir: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_vbi"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("vbi runs")
+}
+
+fn tmpdir(tag: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("vbi-run-numerics-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn entries(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn a_speed_the_modes_cannot_resolve_is_refused_naming_the_speed() {
+    let d = tmpdir("speed");
+    let out = vbi(&["run", "--speed-kmh", "1e6"], &d);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("`speed_kmh`") && err.contains("km/h"), "{err}");
+    assert!(out.stdout.is_empty());
+    let out = vbi(&["run", "--speed-kmh", "1e-6"], &d);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("`speed_kmh`") && err.contains("steps"),
+        "{err}"
+    );
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn the_json_reports_the_step_check_and_every_tyre() {
+    let d = tmpdir("json");
+    let out = vbi(
+        &[
+            "run",
+            "--vehicle",
+            "rigid-2",
+            "--spans",
+            "2",
+            "--speed-kmh",
+            "120",
+            "--roughness",
+            "H",
+            "--json",
+        ],
+        &d,
+    );
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{err}");
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let check = &v["step_check"];
+    assert_eq!(check["dt_s"], v["dt_s"]);
+    for k in ["compared_dt_s", "max_daf_change", "tolerance"] {
+        assert!(check[k].is_number(), "{k}: {check}");
+    }
+    let tyres = v["tyres"].as_array().unwrap();
+    assert_eq!(tyres.len(), 2);
+    let lifted: Vec<_> = tyres.iter().filter(|t| t["lift_off"] == true).collect();
+    assert!(!lifted.is_empty(), "{tyres:?}");
+    for t in &lifted {
+        assert!(t["min_force_n"].as_f64().unwrap() < 0.0);
+        assert_eq!(t["vehicle"], "rigid-2");
+        let axle = t["axle"].as_str().unwrap();
+        assert!(
+            err.contains(&format!("warning: tyre `{axle}`: lifts off")),
+            "{err}"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn a_history_cut_short_by_the_file_size_limit_leaves_nothing() {
+    // `ulimit -f 64`: 64 blocks of 512 bytes (32 KiB), far less than the history of 15 spans
+    // (about 16000 rows of 60 columns); SIGXFSZ ignored, so the write fails with EFBIG.
+    let d = tmpdir("fsize");
+    let cmd = format!(
+        "ulimit -f 64; trap '' XFSZ; exec '{}' run --history h.csv",
+        env!("CARGO_BIN_EXE_vbi")
+    );
+    let out = Command::new("sh")
+        .arg("-c")
+        .arg(&cmd)
+        .current_dir(&d)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(err.contains("h.csv"), "{err}");
+    assert!(
+        out.stdout.is_empty(),
+        "no result printed after a failed write"
+    );
+    assert_eq!(entries(&d), Vec::<String>::new(), "no file and no debris");
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn a_history_file_holds_every_step_and_replaces_an_old_one_whole() {
+    let d = tmpdir("history");
+    std::fs::write(d.join("h.csv"), "old\n").unwrap();
+    let out = vbi(
+        &[
+            "run",
+            "--vehicle",
+            "sa5",
+            "--spans",
+            "1",
+            "--history",
+            "h.csv",
+            "--json",
+        ],
+        &d,
+    );
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let text = std::fs::read_to_string(d.join("h.csv")).unwrap();
+    let rows: Vec<&str> = text.lines().collect();
+    assert!(
+        rows[0].starts_with("t_s,M1_nm,y1_m,a1_ms2,F1_"),
+        "{}",
+        rows[0]
+    );
+    let cols = rows[0].split(',').count();
+    assert!(rows.iter().all(|r| r.split(',').count() == cols));
+    // A header and one row per step plus the initial state.
+    assert_eq!(rows.len() as u64, 2 + v["steps"].as_u64().unwrap());
+    assert_eq!(entries(&d), vec!["h.csv".to_string()]);
+    let _ = std::fs::remove_dir_all(&d);
+}
