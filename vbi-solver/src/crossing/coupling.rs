@@ -46,7 +46,7 @@ pub enum CouplingError {
         reason: &'static str,
     },
     /// A non-positive or non-finite speed.
-    #[error("field `speed` must be positive and finite, got {0} m/s")]
+    #[error("field `speed` must be positive and finite, got {} m/s", kane_core::digits::Sig(*.0))]
     Speed(f64),
 }
 

@@ -519,3 +519,26 @@ impl Common {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parameter_messages_print_few_digits() {
+        let e = IntegrationError::Parameter {
+            field: "dt",
+            value: 5e-300,
+            reason: "x".into(),
+        };
+        assert_eq!(e.to_string(), "field `dt` = 5e-300: x");
+        let e = IntegrationError::Diverged {
+            time: 0.2277751234,
+            step: 293,
+            what: "vehicle displacement",
+            value: 123456789.0,
+        };
+        let s = e.to_string();
+        assert!(s.contains("t = 0.2278 s") && s.contains("1.235e+08"), "{s}");
+    }
+}
