@@ -125,10 +125,10 @@ pub enum Range {
 pub const MASS_KG: (f64, f64) = (0.1, 1.0e6);
 /// Pitch inertias, kg m^2: real units have 1e3..1e6; outside 0.1..1e8 the value is a slip.
 pub const INERTIA_KG_M2: (f64, f64) = (0.1, 1.0e8);
-/// Stiffnesses, N/m: suspensions 1e5..4e6, tyres 1e6..5e6 per axle; at most 1e9 (200 times the
-/// stiffest tyre: stiffer is a rigid link, which only shortens the time step) and at least
-/// 1 N/m (softer carries no load).
-pub const STIFFNESS_N_M: (f64, f64) = (1.0, 1.0e9);
+/// Stiffnesses, N/m: suspensions 1e5..4e6, tyres 1e6..5e6 per axle; at most 1e12 (a near-rigid
+/// link some use on purpose: the default time step follows it down to microseconds; 1e300 is a
+/// slip) and at least 1 N/m (softer carries no load).
+pub const STIFFNESS_N_M: (f64, f64) = (1.0, 1.0e12);
 /// Dampings, N s/m: suspensions up to some 1e5; at most 1e7, which would lock any suspension.
 pub const DAMPING_N_S_M: (f64, f64) = (0.0, 1.0e7);
 /// Axle and hitch positions, m from the unit's centre of gravity: no road unit is longer than
@@ -186,7 +186,7 @@ impl Range {
     }
 
     /// What `x`, which breaks the range, must be instead: the sign it lacks (`"positive and
-    /// finite"`) or the bound it passes (`"at most 1e+09 N/m"`).
+    /// finite"`) or the bound it passes (`"at most 1e+12 N/m"`).
     pub fn requirement(self, x: f64) -> String {
         let sign = self.sign();
         if !sign.holds_sign(x) {
@@ -214,7 +214,7 @@ impl Range {
     }
 
     /// The range in one word (`"positive"`), for messages that say "finite" elsewhere; the
-    /// physical ranges in their bounds (`"between 1 and 1e+09 N/m"`).
+    /// physical ranges in their bounds (`"between 1 and 1e+12 N/m"`).
     pub fn word(self) -> String {
         match self {
             Range::Positive => "positive".into(),

@@ -206,7 +206,7 @@ fn a_tyre_stiffness_of_1e300_is_refused_at_its_field_not_by_the_modes() {
     let e = file_error(&src);
     assert!(
         e.contains(
-            "parameter `k` is 1e+300, but axle `wheel`: tyre stiffness must be at most 1e+09 N/m"
+            "parameter `k` is 1e+300, but axle `wheel`: tyre stiffness must be at most 1e+12 N/m"
         ),
         "{e}"
     );
