@@ -273,9 +273,20 @@ impl AtomicFile {
         }
     }
 
+    /// The temporary file (to lock it before it replaces the target, say).
+    pub fn file(&self) -> &std::fs::File {
+        self.out.get_ref().as_file()
+    }
+
     /// Flush, sync, rename over the target and sync the directory. The permissions of a file
     /// that is replaced are kept.
     pub fn commit(self) -> Result<(), FileError> {
+        self.commit_keep().map(drop)
+    }
+
+    /// [`AtomicFile::commit`], handing back the open file now at the target (and any lock
+    /// taken on it), positioned at its end.
+    pub fn commit_keep(self) -> Result<std::fs::File, FileError> {
         let path = self.path.clone();
         let err = |source| FileError::Write {
             path: path.clone(),
@@ -288,8 +299,9 @@ impl AtomicFile {
                 .map_err(err)?;
         }
         tmp.as_file().sync_all().map_err(err)?;
-        tmp.persist(&self.target).map_err(|e| err(e.error))?;
-        sync_parent_dir(&self.target).map_err(err)
+        let file = tmp.persist(&self.target).map_err(|e| err(e.error))?;
+        sync_parent_dir(&self.target).map_err(err)?;
+        Ok(file)
     }
 }
 

@@ -22,7 +22,7 @@ pub enum VehicleError {
 
 /// Is `spec` a description file rather than a built-in name? A `.ron` path, or any existing
 /// file.
-fn is_file(spec: &str) -> bool {
+pub fn is_file(spec: &str) -> bool {
     spec.ends_with(".ron") || Path::new(spec).is_file()
 }
 

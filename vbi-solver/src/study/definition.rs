@@ -13,8 +13,12 @@
 //! numbers), so differences across the grid are not sampling noise, and a case's numbers never
 //! depend on thread count, order or sharding.
 
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
 use serde::{Deserialize, Serialize};
 
+use kane_core::digits::Sig;
 use kane_core::parse::ParseChoiceError;
 
 use crate::bridge::profile::{IsoClass, parse_surface, segment_seed};
@@ -35,6 +39,21 @@ pub enum StudyError {
     /// The RON text does not parse.
     #[error("study: {0}")]
     Parse(RonError),
+    /// A file the cases refer to (vehicle, hog or profile table) cannot be read for its
+    /// identity.
+    #[error(transparent)]
+    File(#[from] crate::files::FileError),
+    /// More cases than one sweep holds in memory.
+    #[error(
+        "the study has {} cases, more than the {} one sweep holds in memory; split it into \
+         several studies along an axis (for example two ranges of `speed_kmh`), each with its \
+         own output file",
+        .cases.map_or("more than 2^64".to_string(), |n| n.to_string()), MAX_CASES
+    )]
+    TooManyCases {
+        /// The number of cases (`None`: it overflows).
+        cases: Option<u128>,
+    },
     /// A case's scenario is invalid.
     #[error("study case {index}")]
     Case {
@@ -136,8 +155,66 @@ pub struct Case {
     pub realization: usize,
     /// The full scenario of the case (seed resolved).
     pub scenario: Scenario,
-    /// Stable identity: 16 hex digits of a hash of the scenario's RON text.
+    /// Stable identity: 16 hex digits of a hash of everything that changes the case's numbers
+    /// ([`case_identity`]).
     pub id: String,
+}
+
+/// Version of the solver's numerics recorded in every case identity. Bump it with any change
+/// that changes a number a sweep writes (integration, recovery, bridge or vehicle models), so
+/// that a resumed sweep recomputes the rows an older solver wrote instead of mixing them with
+/// new ones.
+pub const NUMERICS_VERSION: u32 = 1;
+
+/// Most cases one study may have: the grid is held in memory (about 1 kB a case while a sweep
+/// runs), so a million cases is about a gigabyte.
+pub const MAX_CASES: usize = 1_000_000;
+
+/// Content digests of the files cases refer to, read once per path.
+#[derive(Debug, Default)]
+pub struct FileDigests(HashMap<PathBuf, String>);
+
+impl FileDigests {
+    /// The digest of the content of `path` (a bounded read; errors name the file as `what`).
+    pub fn of(&mut self, path: &Path, what: &'static str) -> Result<String, StudyError> {
+        if let Some(d) = self.0.get(path) {
+            return Ok(d.clone());
+        }
+        let text = crate::files::read_text(path, what, crate::files::MAX_TABLE_BYTES)?;
+        let d = stable_id(&text);
+        self.0.insert(path.to_path_buf(), d.clone());
+        Ok(d)
+    }
+}
+
+/// The identity of a case: a hash of its scenario's RON text, of the content (not the path) of
+/// every file it refers to (a vehicle description, `hog_csv`, `profile_csv`) and of
+/// [`NUMERICS_VERSION`]. Editing a vehicle file, or a solver that computes differently, gives
+/// new identities, so a resumed sweep never keeps rows computed with what no longer holds.
+pub fn case_identity(s: &Scenario, files: &mut FileDigests) -> Result<String, StudyError> {
+    let mut text = format!("numerics {NUMERICS_VERSION}\n{}", s.to_ron());
+    if crate::vehicle::is_file(&s.vehicle) {
+        text += &format!(
+            "\nvehicle {}",
+            files.of(Path::new(&s.vehicle), "vehicle file")?
+        );
+    }
+    if let Some(p) = &s.hog_csv {
+        text += &format!("\nhog_csv {}", files.of(p, "hog_csv")?);
+    }
+    if let Some(p) = &s.profile_csv {
+        text += &format!("\nprofile_csv {}", files.of(p, "profile_csv")?);
+    }
+    Ok(stable_id(&text))
+}
+
+/// The first value of `values` that appears twice, as text.
+fn repeated<T: PartialEq>(values: &[T], show: impl Fn(&T) -> String) -> Option<String> {
+    values
+        .iter()
+        .enumerate()
+        .find(|(i, v)| values[..*i].contains(v))
+        .map(|(_, v)| show(v))
 }
 
 /// Seed of realization `j` of `class` in a study with seed `seed` (SplitMix64 mixing).
@@ -215,14 +292,87 @@ impl Study {
             .expect("a study always serializes")
     }
 
-    /// Every case of the grid, in grid order, each validated.
-    pub fn cases(&self) -> Result<Vec<Case>, StudyError> {
+    /// The number of cases of the grid, without building it; refuses a grid of more than
+    /// [`MAX_CASES`] and axes that repeat a value (a repeated value would give two cases with
+    /// one identity, and a sweep that never completes).
+    pub fn count(&self) -> Result<usize, StudyError> {
         if !self.hog_mm.is_empty() && !self.hog_l400.is_empty() {
             return Err(field("hog_l400", "give `hog_mm` or `hog_l400`, not both"));
+        }
+        if self.base.hog_csv.is_some() && !(self.hog_mm.is_empty() && self.hog_l400.is_empty()) {
+            return Err(field(
+                if self.hog_mm.is_empty() {
+                    "hog_l400"
+                } else {
+                    "hog_mm"
+                },
+                "the base scenario's `hog_csv` sets the hog of every case; drop the hog axis \
+                 or the table",
+            ));
         }
         if self.realizations == 0 {
             return Err(field("realizations", "must be at least 1"));
         }
+        let num = |v: &f64| Sig(*v).to_string();
+        let checks: [(&'static str, Option<String>); 8] = [
+            ("vehicle", repeated(&self.vehicle, |v| format!("`{v}`"))),
+            (
+                "roughness",
+                repeated(&self.roughness, |r| {
+                    r.map_or("none".to_string(), |c| format!("{c:?}"))
+                }),
+            ),
+            ("spans", repeated(&self.spans, usize::to_string)),
+            ("span_length_m", repeated(&self.span_length_m, num)),
+            ("damping_ratio", repeated(&self.damping_ratio, num)),
+            ("speed_kmh", repeated(&self.speed_kmh, num)),
+            ("hog_mm", repeated(&self.hog_mm, num)),
+            ("hog_l400", repeated(&self.hog_l400, num)),
+        ];
+        for (name, dup) in checks {
+            if let Some(v) = dup {
+                return Err(field(name, format!("the value {v} appears more than once")));
+            }
+        }
+        let len = |n: usize| n.max(1) as u128;
+        let roads: u128 = if self.roughness.is_empty() {
+            if self.base.roughness.is_some() {
+                self.realizations as u128
+            } else {
+                1
+            }
+        } else {
+            self.roughness
+                .iter()
+                .map(|r| {
+                    if r.is_some() {
+                        self.realizations as u128
+                    } else {
+                        1
+                    }
+                })
+                .sum()
+        };
+        let n = [
+            len(self.vehicle.len()),
+            len(self.spans.len()),
+            len(self.span_length_m.len()),
+            len(self.damping_ratio.len()),
+            len(self.speed_kmh.len()),
+            len(self.hog_mm.len().max(self.hog_l400.len())),
+        ]
+        .into_iter()
+        .try_fold(roads, |a, b| a.checked_mul(b));
+        match n {
+            Some(n) if n <= MAX_CASES as u128 => Ok(n as usize),
+            cases => Err(StudyError::TooManyCases { cases }),
+        }
+    }
+
+    /// Every case of the grid, in grid order, each validated.
+    pub fn cases(&self) -> Result<Vec<Case>, StudyError> {
+        let count = self.count()?;
+        let mut files = FileDigests::default();
         fn axis<T: Clone>(v: &[T], base: T) -> Vec<T> {
             if v.is_empty() { vec![base] } else { v.to_vec() }
         }
@@ -253,7 +403,7 @@ impl Study {
         } else {
             vec![None]
         };
-        let mut out = Vec::new();
+        let mut out = Vec::with_capacity(count);
         for v in &vehicles {
             for &r in &roughs {
                 let nreal = if r.is_some() { self.realizations } else { 1 };
@@ -292,7 +442,7 @@ impl Study {
                                         let index = out.len();
                                         s.validate()
                                             .map_err(|source| StudyError::Case { index, source })?;
-                                        let id = stable_id(&s.to_ron());
+                                        let id = case_identity(&s, &mut files)?;
                                         out.push(Case {
                                             index,
                                             realization: j,

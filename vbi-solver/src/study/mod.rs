@@ -7,6 +7,6 @@ mod definition;
 pub mod sweep;
 
 pub use definition::{
-    AxisError, Case, Study, StudyError, derive_seed, groups, parse_axis, parse_roughness_axis,
-    stable_id,
+    AxisError, Case, FileDigests, MAX_CASES, NUMERICS_VERSION, Study, StudyError, case_identity,
+    derive_seed, groups, parse_axis, parse_roughness_axis, stable_id,
 };

@@ -162,9 +162,8 @@ fn dir(name: &str) -> PathBuf {
 fn opts(out: &Path, threads: usize) -> SweepOptions {
     SweepOptions {
         out: out.to_path_buf(),
-        shard: None,
         threads: Some(threads),
-        max_groups: None,
+        ..SweepOptions::default()
     }
 }
 
@@ -226,12 +225,14 @@ fn sweeps_resume_are_deterministic_and_shard() {
         parts.push(p);
     }
     let m = d.join("m.csv");
-    assert_eq!(merge(&parts, &m).unwrap(), n);
+    assert_eq!(merge(&parts, &m).unwrap().cases, n);
     assert_eq!(read(&m), reference);
     assert_eq!(read(&summary_path(&m)), read(&summary_path(&a)));
     // Merging a file with itself is harmless; a file from another study is refused.
     assert_eq!(
-        merge(&[m.clone(), a.clone()], &d.join("m2.csv")).unwrap(),
+        merge(&[m.clone(), a.clone()], &d.join("m2.csv"))
+            .unwrap()
+            .cases,
         n
     );
     let other = Study {
@@ -295,5 +296,64 @@ fn a_file_from_another_tool_is_not_overwritten() {
     std::fs::write(&p, "a,b\n1,2\n").unwrap();
     assert!(sweep(&tiny(), &opts(&p, 1), &resolve).is_err());
     assert_eq!(read(&p), "a,b\n1,2\n");
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+/// With `keep_going`, a failing case is recorded (its reason in `error`, no results) and the
+/// others run; the report counts it and the file is not complete. A resume retries it and
+/// gives the file of a run in which nothing failed. Reproduces: one failing case aborted the
+/// whole sweep.
+#[test]
+fn keep_going_records_failures_and_a_resume_retries_them() {
+    use vbi_solver::study::sweep::SweepError;
+    let st = Study {
+        base: Scenario {
+            spans: 1,
+            span_length_m: 20.0,
+            modes: 3,
+            ..Scenario::default()
+        },
+        vehicle: vec!["quarter-car".into(), "poisoned".into()],
+        speed_kmh: vec![60.0, 80.0],
+        hog_mm: vec![0.0, 10.0],
+        ..Study::default()
+    };
+    // `poisoned` is the quarter car with a mass that is not a number: its crossings fail.
+    let sick = |name: &str, loads| {
+        let (mut v, l) = resolve("quarter-car", loads)?;
+        if name == "poisoned" {
+            v.mass[(0, 0)] = f64::NAN;
+        }
+        Ok((v, l))
+    };
+    let healthy = |_: &str, loads| resolve("quarter-car", loads);
+    let d = dir("keep-going");
+    let p = d.join("k.csv");
+    let e = sweep(&st, &opts(&p, 2), &sick).unwrap_err();
+    assert!(matches!(e, SweepError::Case { .. }), "{e}");
+
+    let mut o = opts(&p, 2);
+    o.keep_going = true;
+    let r = sweep(&st, &o, &sick).unwrap();
+    assert_eq!((r.failed, r.complete), (4, false));
+    let t = vbi_solver::study::sweep::SweepTable::read(&p).unwrap();
+    let (ce, cd, cv) = (
+        t.col("error").unwrap(),
+        t.col("daf").unwrap(),
+        t.col("vehicle").unwrap(),
+    );
+    assert_eq!(t.rows.len(), 8);
+    for r in &t.rows {
+        let failed = r[cv] == "poisoned";
+        assert_eq!(!r[ce].is_empty(), failed, "{r:?}");
+        assert_eq!(r[cd].is_empty(), failed, "{r:?}");
+    }
+    // The resume retries the failed cases only.
+    let r = sweep(&st, &opts(&p, 2), &healthy).unwrap();
+    assert_eq!((r.resumed, r.computed, r.failed), (4, 4, 0));
+    assert!(r.complete);
+    let fresh = d.join("fresh.csv");
+    sweep(&st, &opts(&fresh, 1), &healthy).unwrap();
+    assert_eq!(read(&p), read(&fresh));
     let _ = std::fs::remove_dir_all(&d);
 }

@@ -12,6 +12,10 @@ pub struct MergeArgs {
     /// Output CSV.
     #[arg(long, value_name = "FILE.csv")]
     out: PathBuf,
+    /// Write the merged file even if cases of the study are missing or failed (they are
+    /// listed on stderr); without it, an incomplete set of files is refused.
+    #[arg(long)]
+    allow_incomplete: bool,
     /// Sweep files to join (e.g. the shards of one study).
     #[arg(required = true, value_name = "FILE.csv")]
     inputs: Vec<PathBuf>,
@@ -19,7 +23,15 @@ pub struct MergeArgs {
 
 /// `vbi merge`.
 pub(crate) fn run(args: MergeArgs) -> Result<(), CliError> {
-    let n = vbi_solver::study::sweep::merge(&args.inputs, &args.out)?;
-    eprintln!("{}: {n} cases", args.out.display());
+    let r = vbi_solver::study::sweep::merge_with(&args.inputs, &args.out, args.allow_incomplete)?;
+    let file = args.out.display();
+    if !r.missing.is_empty() {
+        eprintln!(
+            "warning: {file} is incomplete: {} of {} cases missing or failed (--allow-incomplete)",
+            r.missing.len(),
+            r.total
+        );
+    }
+    eprintln!("{file}: {} of {} cases", r.cases, r.total);
     Ok(())
 }

@@ -3,13 +3,18 @@
 
 use std::path::PathBuf;
 
+use std::io::Write;
+
 use clap::Args;
 use kane_core::StaticLoads;
+use kane_core::digits::Sig;
 
 use super::CliError;
 use vbi_solver::crossing::response::StaticMethod;
 use vbi_solver::crossing::scenario::Scenario;
-use vbi_solver::study::sweep::{Shard, SweepOptions, resolve_vehicle, sweep_with_progress};
+use vbi_solver::study::sweep::{
+    Shard, SweepError, SweepOptions, resolve_vehicle, sweep_with_progress,
+};
 use vbi_solver::study::{Study, parse_axis, parse_roughness_axis};
 
 /// Arguments of `vbi sweep`. Axis options take the names of `vbi run` with values
@@ -29,19 +34,24 @@ pub struct SweepArgs {
     #[arg(long, value_name = "A,B,...")]
     vehicle: Option<String>,
     /// Numbers of spans.
-    #[arg(long, value_name = "RANGE")]
+    #[arg(long, value_name = "RANGE", allow_hyphen_values = true)]
     spans: Option<String>,
     /// Span lengths, m.
-    #[arg(long, value_name = "RANGE")]
+    #[arg(long, value_name = "RANGE", allow_hyphen_values = true)]
     span_length_m: Option<String>,
     /// Speeds, km/h.
-    #[arg(long, value_name = "RANGE")]
+    #[arg(long, value_name = "RANGE", allow_hyphen_values = true)]
     speed_kmh: Option<String>,
-    /// Hog heights at midspan, mm.
-    #[arg(long, value_name = "RANGE")]
+    /// Hog heights at midspan, mm (negative: a sag).
+    #[arg(
+        long,
+        value_name = "RANGE",
+        allow_hyphen_values = true,
+        conflicts_with = "hog_l400"
+    )]
     hog_mm: Option<String>,
     /// Hog heights as fractions of L/400.
-    #[arg(long, value_name = "RANGE")]
+    #[arg(long, value_name = "RANGE", allow_hyphen_values = true)]
     hog_l400: Option<String>,
     /// Roughness: comma list of `none` and ISO 8608 classes A..H.
     #[arg(long, value_name = "none,B,...")]
@@ -53,7 +63,7 @@ pub struct SweepArgs {
     #[arg(long, value_name = "N")]
     realizations: Option<usize>,
     /// Bridge damping ratios.
-    #[arg(long, value_name = "RANGE")]
+    #[arg(long, value_name = "RANGE", allow_hyphen_values = true)]
     damping_ratio: Option<String>,
     /// Modes per span.
     #[arg(long, value_name = "N")]
@@ -70,9 +80,17 @@ pub struct SweepArgs {
     /// Run part K of N of the grid (whole groups); join the parts with `vbi merge`.
     #[arg(long, value_name = "K/N")]
     shard: Option<Shard>,
-    /// Worker threads (default: all cores).
+    /// Worker threads, 1 to 1024 (default: all cores).
     #[arg(long, value_name = "N")]
     threads: Option<usize>,
+    /// Record a failing case (its reason in the `error` column) and go on; exit 3 at the end
+    /// if any failed. A resume retries failed cases.
+    #[arg(long)]
+    keep_going: bool,
+    /// Drop the rows of an existing output file that this study does not define (another
+    /// grid, vehicle content, shard or solver) instead of refusing the file.
+    #[arg(long)]
+    discard_stale: bool,
     /// No progress display.
     #[arg(long)]
     quiet: bool,
@@ -110,8 +128,17 @@ impl SweepArgs {
         if let Some(v) = &self.spans {
             st.spans = axis("spans", v)?
                 .into_iter()
-                .map(|x| x.round() as usize)
-                .collect();
+                .map(|x| {
+                    if x.fract() == 0.0 && (1.0..=1e9).contains(&x) {
+                        Ok(x as usize)
+                    } else {
+                        Err(CliError::Input(format!(
+                            "option `--spans`: {} is not a whole number of spans (at least 1)",
+                            Sig(x)
+                        )))
+                    }
+                })
+                .collect::<Result<_, _>>()?;
         }
         if let Some(v) = &self.span_length_m {
             st.span_length_m = axis("span-length-m", v)?;
@@ -161,10 +188,13 @@ impl SweepArgs {
 /// `vbi sweep`.
 pub(crate) fn run(args: SweepArgs) -> Result<(), CliError> {
     let st = args.study()?;
+    // Counted before the grid is built, so a huge grid is refused without allocating it.
+    st.count()?;
     let n = st.cases()?.len();
     if args.dry_run {
-        println!("{}", st.to_ron());
-        println!("// {n} cases");
+        let mut out = std::io::stdout().lock();
+        writeln!(out, "{}", st.to_ron())?;
+        writeln!(out, "// {n} cases")?;
         return Ok(());
     }
     let opts = SweepOptions {
@@ -172,18 +202,45 @@ pub(crate) fn run(args: SweepArgs) -> Result<(), CliError> {
         shard: args.shard,
         threads: args.threads,
         max_groups: None,
+        keep_going: args.keep_going,
+        discard_stale: args.discard_stale,
     };
     let mut progress = crate::progress::SweepProgress::new(!args.quiet);
     let r = sweep_with_progress(&st, &opts, &resolve_vehicle, &mut progress)?;
+    let file = args.out.display();
+    if r.discarded_rows > 0 {
+        eprintln!(
+            "warning: {file}: dropped {} rows of cases this study does not define (--discard-stale)",
+            r.discarded_rows
+        );
+    }
+    if r.rejected_rows > 0 {
+        eprintln!(
+            "warning: {file}: {} rows were not valid (a corrupted value or a cut line) and their \
+             cases were computed again",
+            r.rejected_rows
+        );
+    }
     eprintln!(
-        "{}: {} cases ({} resumed, {} computed) with {} crossings in {:.1} s{}",
-        args.out.display(),
+        "{file}: {} cases ({} resumed, {} computed{}) with {} crossings in {:.1} s{}",
         r.cases,
         r.resumed,
         r.computed,
+        if r.failed > 0 {
+            format!(", {} failed", r.failed)
+        } else {
+            String::new()
+        },
         r.crossings,
         r.seconds,
         if r.complete { "" } else { "; incomplete" }
     );
+    if r.failed > 0 {
+        return Err(SweepError::Failed {
+            failed: r.failed,
+            path: file.to_string(),
+        }
+        .into());
+    }
     Ok(())
 }

@@ -112,7 +112,10 @@ pub fn reproduce(
                 out: path.clone(),
                 shard: None,
                 threads,
-                max_groups: None,
+                // The data files are this command's own store of its fixed studies: rows of
+                // an older solver or study are dropped, not refused.
+                discard_stale: true,
+                ..SweepOptions::default()
             },
             resolve,
             &mut crate::progress::SweepProgress::new(progress),

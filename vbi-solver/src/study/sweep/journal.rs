@@ -1,32 +1,246 @@
-//! The sweep file as the journal of a run: what an interrupted run already finished, and
-//! atomic rewrites.
+//! The sweep file as the journal of a run: held by one sweep at a time (an advisory lock),
+//! read back with every row validated to find what an interrupted run finished, appended to
+//! group by group, and replaced atomically.
+//!
+//! The lock is `std::fs::File::try_lock` (an `flock` on Unix) on the file itself, so no lock
+//! file is left behind. A replacement is a new inode: the sweep locks the temporary file before
+//! it renames it over the target, and a sweep that opened the old inode finds, once it has the
+//! lock, that the path no longer names it and opens the new one, which is locked.
 
 use std::collections::{BTreeMap, HashMap, HashSet};
-use std::io::Write;
-use std::path::Path;
+use std::fs::File;
+use std::io::{Seek, SeekFrom, Write};
+use std::path::{Path, PathBuf};
 
 use super::SweepError;
-use super::table::HEADER;
+use super::table::{
+    CASE, CASE_ID, COLUMNS, DT, ERROR, HEADER, RESULTS, SPAN, STUDY_CASES, STUDY_ID, StudyMark,
+    inputs,
+};
+use crate::files::{self, AtomicFile, FileError};
+use crate::study::Case;
 
-/// Read what an existing file holds: the complete cases among `want` (id -> expected span
-/// count), and the kept text. Rows of unknown or incomplete cases are dropped.
-pub(super) fn resume_state(
-    path: &Path,
-    want: &HashMap<String, usize>,
-) -> Result<Option<(HashSet<String>, String)>, SweepError> {
-    let text = match std::fs::read(path) {
-        Ok(t) => String::from_utf8_lossy(&t).into_owned(),
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
-        Err(e) => return Err(e.into()),
-    };
-    if text.is_empty() {
-        return Ok(None);
+/// The sweep file, locked for this sweep.
+pub(super) struct Journal {
+    /// The file as the user gave it.
+    path: PathBuf,
+    /// The regular file it designates.
+    target: PathBuf,
+    /// The open, locked file at `target`.
+    file: File,
+    /// Bytes of whole rows: a failed append is cut back to this.
+    len: u64,
+}
+
+#[cfg(unix)]
+fn same_file(a: &std::fs::Metadata, b: &std::fs::Metadata) -> bool {
+    use std::os::unix::fs::MetadataExt;
+    (a.dev(), a.ino()) == (b.dev(), b.ino())
+}
+
+#[cfg(not(unix))]
+fn same_file(_: &std::fs::Metadata, _: &std::fs::Metadata) -> bool {
+    true
+}
+
+impl Journal {
+    /// Open (creating it empty if missing) and lock `path`, and read what it holds. Refuses
+    /// a file another sweep holds, and special files (see [`files::output_target`]).
+    pub(super) fn open(path: &Path) -> Result<(Journal, String), SweepError> {
+        let target = files::output_target(path)?;
+        let write_err = |source| FileError::Write {
+            path: path.to_path_buf(),
+            source,
+        };
+        for _ in 0..100 {
+            let file = std::fs::OpenOptions::new()
+                .read(true)
+                .write(true)
+                .create(true)
+                .truncate(false)
+                .open(&target)
+                .map_err(write_err)?;
+            match file.try_lock() {
+                Ok(()) => {}
+                Err(std::fs::TryLockError::WouldBlock) => {
+                    return Err(SweepError::Busy {
+                        path: path.display().to_string(),
+                    });
+                }
+                Err(std::fs::TryLockError::Error(e)) => return Err(write_err(e).into()),
+            }
+            // Replaced between our open and our lock: open what the path names now.
+            let here = file.metadata().map_err(write_err)?;
+            match std::fs::metadata(&target) {
+                Ok(now) if same_file(&here, &now) => {}
+                _ => continue,
+            }
+            if !here.is_file() {
+                return Err(FileError::NotRegularOutput {
+                    path: path.to_path_buf(),
+                    kind: "not a regular file",
+                }
+                .into());
+            }
+            remove_debris(&target);
+            let text = files::read_text(&target, "sweep file", super::MAX_SWEEP_FILE_BYTES)?;
+            let mut j = Journal {
+                path: path.to_path_buf(),
+                target,
+                file,
+                len: text.len() as u64,
+            };
+            j.file.seek(SeekFrom::End(0)).map_err(|e| j.error(e))?;
+            return Ok((j, text));
+        }
+        Err(write_err(std::io::Error::other(
+            "the file keeps being replaced by another program",
+        ))
+        .into())
     }
+
+    fn error(&self, source: std::io::Error) -> SweepError {
+        FileError::Write {
+            path: self.path.clone(),
+            source,
+        }
+        .into()
+    }
+
+    /// Replace the whole file by `text` atomically, keeping the lock (on the new file).
+    pub(super) fn replace(&mut self, text: &str) -> Result<(), SweepError> {
+        let mut tmp = AtomicFile::create(&self.path)?;
+        tmp.file().try_lock().map_err(|e| match e {
+            std::fs::TryLockError::Error(e) => self.error(e),
+            std::fs::TryLockError::WouldBlock => self.error(std::io::Error::other(
+                "a new temporary file is locked by another program",
+            )),
+        })?;
+        tmp.write_all(text.as_bytes()).map_err(|e| tmp.error(e))?;
+        // The old file (and its lock) is released only once the new one is in place.
+        self.file = tmp.commit_keep()?;
+        self.len = text.len() as u64;
+        Ok(())
+    }
+
+    /// Append whole rows with one write. On failure (a full disk) the file is cut back to its
+    /// last whole row, so no half row is left behind.
+    pub(super) fn append(&mut self, text: &str) -> Result<(), SweepError> {
+        match self.file.write_all(text.as_bytes()) {
+            Ok(()) => {
+                self.len += text.len() as u64;
+                Ok(())
+            }
+            Err(e) => {
+                let _ = self.file.set_len(self.len);
+                let _ = self.file.seek(SeekFrom::Start(self.len));
+                Err(self.error(e))
+            }
+        }
+    }
+
+    /// Flush what was appended to the disk.
+    pub(super) fn sync(&mut self) -> Result<(), SweepError> {
+        self.file.sync_data().map_err(|e| self.error(e))
+    }
+
+    /// The whole file as it is now.
+    pub(super) fn text(&self) -> Result<String, SweepError> {
+        Ok(files::read_text(
+            &self.target,
+            "sweep file",
+            super::MAX_SWEEP_FILE_BYTES,
+        )?)
+    }
+}
+
+/// Remove the temporary files a killed sweep of `target` left behind (`kill -9` during an
+/// atomic rewrite): `.NAME.XXXXXX.tmp` beside the file and its summary. Called with the lock
+/// held, so no live sweep of this file is writing them.
+fn remove_debris(target: &Path) {
+    let dir = match target.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    let names: Vec<String> = [target.to_path_buf(), super::summary_path(target)]
+        .iter()
+        .filter_map(|p| p.file_name().map(|n| format!(".{}.", n.to_string_lossy())))
+        .collect();
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    for e in entries.flatten() {
+        let name = e.file_name().to_string_lossy().into_owned();
+        let ours = names.iter().any(|p| {
+            name.strip_prefix(p.as_str())
+                .and_then(|rest| rest.strip_suffix(".tmp"))
+                .is_some_and(|mid| !mid.is_empty() && mid.chars().all(char::is_alphanumeric))
+        });
+        if ours && e.file_type().is_ok_and(|t| t.is_file()) {
+            let _ = std::fs::remove_file(e.path());
+        }
+    }
+}
+
+/// What an existing sweep file holds for this study.
+#[derive(Debug, Default)]
+pub(super) struct Resume {
+    /// Identities of the cases whose every span row is there and valid.
+    pub done: HashSet<String>,
+    /// The header and the rows of `done`, renumbered to the study's grid.
+    pub kept: String,
+    /// Rows of cases the study does not define.
+    pub foreign: usize,
+    /// Whole rows of the study's cases that are not valid (corrupted): their cases run again.
+    pub rejected: usize,
+    /// Cases recorded as failed: they run again.
+    pub failed: usize,
+}
+
+/// Why a row of a case of the study cannot be trusted.
+fn check(f: &[&str], case: &Case) -> Result<usize, String> {
+    let nspans = case.scenario.lengths().len();
+    let k: usize = f[SPAN]
+        .parse()
+        .ok()
+        .filter(|k| (1..=nspans).contains(k))
+        .ok_or("span")?;
+    let want = inputs(case, k, None);
+    for (i, (a, b)) in want.iter().zip(f).enumerate() {
+        if i != CASE && i != DT && a != b {
+            return Err(format!("column {i}"));
+        }
+    }
+    if f[ERROR].is_empty() {
+        let finite = |s: &str| s.parse::<f64>().is_ok_and(f64::is_finite);
+        let dt_ok = f[DT].parse::<f64>().is_ok_and(|d| d.is_finite() && d > 0.0);
+        if !dt_ok || !f[RESULTS].iter().all(|s| finite(s)) {
+            return Err("a result".into());
+        }
+    } else if !f[RESULTS].iter().all(|s| s.is_empty()) {
+        return Err("a failed case with results".into());
+    }
+    Ok(k)
+}
+
+/// Read what `text` (the file at `path`) holds for the cases `want` (identity -> case) of the
+/// study `mark`. A last line without its newline is the tail of an interrupted write and is
+/// dropped; every whole row is validated against its case before it is trusted.
+pub(super) fn resume(
+    path: &Path,
+    text: &str,
+    want: &HashMap<String, &Case>,
+    mark: &StudyMark,
+) -> Result<Resume, SweepError> {
+    let mut out = Resume {
+        kept: format!("{HEADER}\n"),
+        ..Resume::default()
+    };
     let mut lines = text.split_inclusive('\n');
     let head = lines.next().unwrap_or("");
     if head.trim_end() != HEADER {
         if !head.ends_with('\n') && HEADER.starts_with(head) {
-            return Ok(None);
+            return Ok(out);
         }
         return Err(SweepError::Format {
             path: path.display().to_string(),
@@ -35,43 +249,54 @@ pub(super) fn resume_state(
                 .into(),
         });
     }
-    let ncol = HEADER.split(',').count();
-    // id -> (rows, distinct spans)
-    let mut by_case: BTreeMap<String, (Vec<&str>, HashSet<String>)> = BTreeMap::new();
-    for l in lines {
-        if !l.ends_with('\n') {
+    // id -> span -> renumbered row; and the ids with a failed or invalid row.
+    let mut by_case: BTreeMap<&str, BTreeMap<usize, String>> = BTreeMap::new();
+    let mut order: Vec<&str> = Vec::new();
+    let mut spoiled: HashSet<&str> = HashSet::new();
+    for l in lines.filter(|l| l.ends_with('\n')) {
+        let f: Vec<&str> = l.trim_end_matches(['\n', '\r']).split(',').collect();
+        if f.len() != COLUMNS {
+            out.rejected += 1;
             continue;
         }
-        let f: Vec<&str> = l.trim_end().split(',').collect();
-        if f.len() != ncol {
+        let id = f[CASE_ID];
+        let Some(case) = want.get(id) else {
+            out.foreign += 1;
             continue;
-        }
-        let e = by_case.entry(f[1].to_string()).or_default();
-        if e.1.insert(f[19].to_string()) {
-            e.0.push(l);
-        }
-    }
-    let mut done = HashSet::new();
-    let mut kept = String::from(HEADER);
-    kept.push('\n');
-    for (id, (rows, spans)) in by_case {
-        if want.get(&id) == Some(&spans.len()) {
-            for r in rows {
-                kept.push_str(r);
+        };
+        match check(&f, case) {
+            Ok(_) if !f[ERROR].is_empty() => {
+                if spoiled.insert(id) {
+                    out.failed += 1;
+                }
             }
-            done.insert(id);
+            Ok(k) => {
+                let (index, cases) = (case.index.to_string(), mark.cases.to_string());
+                let mut row = f.clone();
+                row[CASE] = &index;
+                row[STUDY_ID] = &mark.id;
+                row[STUDY_CASES] = &cases;
+                let e = by_case.entry(id).or_default();
+                if e.is_empty() {
+                    order.push(id);
+                }
+                e.entry(k).or_insert_with(|| row.join(",") + "\n");
+            }
+            Err(_) => {
+                out.rejected += 1;
+                spoiled.insert(id);
+            }
         }
     }
-    Ok(Some((done, kept)))
-}
-
-/// Write `text` to `path` atomically (temporary file, fsync, rename).
-pub fn write_atomic(path: &Path, text: &str) -> std::io::Result<()> {
-    let tmp = path.with_extension("csv.tmp");
-    {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(text.as_bytes())?;
-        f.sync_all()?;
+    for id in order {
+        let rows = &by_case[id];
+        if spoiled.contains(id) || rows.len() != want[id].scenario.lengths().len() {
+            continue;
+        }
+        for r in rows.values() {
+            out.kept.push_str(r);
+        }
+        out.done.insert(id.to_string());
     }
-    std::fs::rename(&tmp, path)
+    Ok(out)
 }

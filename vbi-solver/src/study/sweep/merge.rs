@@ -1,52 +1,119 @@
-//! Joining sweep files (shards, or repeated runs) into one.
+//! Joining sweep files (shards, or repeated runs) into one, checking that they are parts of one
+//! study and saying which of its cases are missing.
 
-use std::collections::{BTreeMap, HashMap};
+use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
-use super::SweepError;
-use super::journal::write_atomic;
 use super::summary::{summary, summary_path};
-use super::table::{HEADER, SweepTable};
+use super::table::{
+    CASE, CASE_ID, COLUMNS, ERROR, HEADER, RESULTS, SPAN, STUDY_CASES, STUDY_ID, SweepTable,
+};
+use super::{MAX_SWEEP_FILE_BYTES, SweepError};
 
-/// Join sweep files (shards, or repeated runs) into `out`, sorted by case and span. A row that
-/// appears in several files must be identical in all; files must share the header.
-pub fn merge(inputs: &[PathBuf], out: &Path) -> Result<usize, SweepError> {
+/// What a merge found.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct MergeReport {
+    /// Cases with every span row, none failed.
+    pub cases: usize,
+    /// Cases of the study.
+    pub total: usize,
+    /// Indices of the cases missing or failed.
+    pub missing: Vec<usize>,
+}
+
+/// [`merge_with`], refusing an incomplete set of files.
+pub fn merge(inputs: &[PathBuf], out: &Path) -> Result<MergeReport, SweepError> {
+    merge_with(inputs, out, false)
+}
+
+/// Join sweep files (shards, or repeated runs) into `out`, sorted by case and span. The files
+/// must share the header and come from one study (every row carries the study's identity); a
+/// row that appears in several files must be identical in all. When cases of the study are
+/// missing or failed, nothing is written unless `allow_incomplete`, and the report lists them.
+pub fn merge_with(
+    inputs: &[PathBuf],
+    out: &Path,
+    allow_incomplete: bool,
+) -> Result<MergeReport, SweepError> {
     let mut rows: BTreeMap<(usize, usize), String> = BTreeMap::new();
-    let mut ids: HashMap<usize, String> = HashMap::new();
+    // case -> (identity, spans, failed)
+    let mut cases: BTreeMap<usize, (String, usize, bool)> = BTreeMap::new();
+    let mut study: Option<(String, String, &Path)> = None;
     for p in inputs {
-        let text = std::fs::read_to_string(p)?;
+        let text = crate::files::read_text(p, "sweep file", MAX_SWEEP_FILE_BYTES)?;
+        let bad = |reason: String| SweepError::Format {
+            path: p.display().to_string(),
+            reason,
+        };
         let mut lines = text.split_inclusive('\n');
         let head = lines.next().unwrap_or("");
         if head.trim_end() != HEADER {
-            return Err(SweepError::Format {
-                path: p.display().to_string(),
-                reason: "not a sweep file (header differs)".into(),
-            });
+            return Err(bad(
+                "not a sweep file of this version (header differs)".into()
+            ));
         }
-        for l in lines.filter(|l| l.ends_with('\n')) {
-            let f: Vec<&str> = l.trim_end().split(',').collect();
-            if f.len() != HEADER.split(',').count() {
-                continue;
-            }
-            let bad = |reason: String| SweepError::Format {
-                path: p.display().to_string(),
-                reason,
-            };
-            let c: usize = f[0]
-                .parse()
-                .map_err(|_| bad(format!("bad case `{}`", f[0])))?;
-            let s: usize = f[19]
-                .parse()
-                .map_err(|_| bad(format!("bad span `{}`", f[19])))?;
-            if let Some(id) = ids.get(&c)
-                && id != f[1]
-            {
+        // A last line without its newline is the tail of an interrupted run: its case is
+        // missing, as the report says.
+        for (n, l) in lines.filter(|l| l.ends_with('\n')).enumerate() {
+            let line = n + 2;
+            let f: Vec<&str> = l.trim_end_matches(['\n', '\r']).split(',').collect();
+            if f.len() != COLUMNS {
                 return Err(bad(format!(
-                    "case {c} has identity {} here and {id} elsewhere: the files come from different studies",
-                    f[1]
+                    "line {line} has {} fields, not {COLUMNS}",
+                    f.len()
                 )));
             }
-            ids.insert(c, f[1].to_string());
+            match &study {
+                Some((id, n, first))
+                    if (id.as_str(), n.as_str()) != (f[STUDY_ID], f[STUDY_CASES]) =>
+                {
+                    return Err(bad(format!(
+                        "line {line} belongs to study {} of {} cases, `{}` to study {id} of \
+                         {n} cases: the files come from different studies",
+                        f[STUDY_ID],
+                        f[STUDY_CASES],
+                        first.display()
+                    )));
+                }
+                Some(_) => {}
+                None => study = Some((f[STUDY_ID].into(), f[STUDY_CASES].into(), p)),
+            }
+            let number = |i: usize, what: &str| {
+                f[i].parse::<usize>()
+                    .map_err(|_| bad(format!("line {line}: {what} `{}` is not a count", f[i])))
+            };
+            let (c, s, spans, total) = (
+                number(CASE, "case")?,
+                number(SPAN, "span")?,
+                number(4, "spans")?,
+                number(STUDY_CASES, "study_cases")?,
+            );
+            if c >= total || s == 0 || s > spans {
+                return Err(bad(format!(
+                    "line {line}: case {c} span {s} is outside the study's {total} cases of \
+                     {spans} spans"
+                )));
+            }
+            let failed = !f[ERROR].is_empty();
+            if !failed
+                && !f[RESULTS]
+                    .iter()
+                    .all(|x| x.parse::<f64>().is_ok_and(f64::is_finite))
+            {
+                return Err(bad(format!(
+                    "line {line}: a result of case {c} span {s} is not a finite number"
+                )));
+            }
+            let e = cases
+                .entry(c)
+                .or_insert_with(|| (f[CASE_ID].to_string(), spans, false));
+            if e.0 != f[CASE_ID] {
+                return Err(bad(format!(
+                    "case {c} has identity {} here and {} elsewhere",
+                    f[CASE_ID], e.0
+                )));
+            }
+            e.2 |= failed;
             if let Some(old) = rows.get(&(c, s))
                 && old != l
             {
@@ -55,17 +122,36 @@ pub fn merge(inputs: &[PathBuf], out: &Path) -> Result<usize, SweepError> {
             rows.insert((c, s), l.to_string());
         }
     }
+    let total: usize = study.as_ref().map_or(0, |s| s.1.parse().unwrap_or(0));
+    let have = |c: usize| {
+        cases.get(&c).is_some_and(|(_, spans, failed)| {
+            !failed && (1..=*spans).all(|s| rows.contains_key(&(c, s)))
+        })
+    };
+    let missing: Vec<usize> = (0..total).filter(|&c| !have(c)).collect();
+    let report = MergeReport {
+        cases: total - missing.len(),
+        total,
+        missing,
+    };
+    if !report.missing.is_empty() && !allow_incomplete {
+        return Err(SweepError::Incomplete {
+            missing: report.missing,
+            total,
+        });
+    }
     let mut text = format!("{HEADER}\n");
     for r in rows.values() {
         text.push_str(r);
     }
-    write_atomic(out, &text)?;
-    let t = SweepTable::read(out)?;
-    let multi = t
+    crate::files::write_atomic(out, text.as_bytes())?;
+    let t = SweepTable::parse(&text);
+    let realizations: BTreeSet<&str> = t
         .col("realization")
-        .is_some_and(|c| t.rows.iter().any(|r| r[c] != "0"));
-    if multi {
-        write_atomic(&summary_path(out), &summary(&t))?;
+        .map(|c| t.rows.iter().map(|r| r[c].as_str()).collect())
+        .unwrap_or_default();
+    if report.missing.is_empty() && realizations.len() > 1 {
+        crate::files::write_atomic(&summary_path(out), summary(&t).as_bytes())?;
     }
-    Ok(ids.len())
+    Ok(report)
 }

@@ -6,40 +6,57 @@
 //! column ([`HEADER`]). Rows of one group are written with one `write` as soon as the group is
 //! done (so `kill -9` loses at most the groups still running) and `fsync`ed at most every
 //! [`SYNC_INTERVAL`] (a power cut loses at most that much); an interruption leaves at most one
-//! incomplete tail. On start, an existing file is read back: a case counts as done only if all
-//! its span rows are there, complete and carry the identity of the case the study now defines;
-//! anything else is dropped (the kept rows are rewritten atomically), and only the missing cases
-//! run. When every case of the shard is done, the file is rewritten sorted by case and span
-//! (atomic rename), so the final file does not depend on thread count or on interruptions.
+//! incomplete tail, which a failed write (a full disk) cuts back. One sweep at a time holds the
+//! file (an advisory lock); another is refused. On start, an existing file is read back: a case
+//! counts as done only if all its span rows are there, valid (every input column what the case
+//! says, every result a finite number) and carry the identity of the case the study now
+//! defines. Rows of cases the study does not define are refused (the file is kept) unless
+//! [`SweepOptions::discard_stale`]; the kept rows are renumbered to the study's grid and
+//! rewritten atomically, and only the missing cases run. When every case of the shard is done,
+//! the file is rewritten sorted by case and span (atomic rename), so the final file does not
+//! depend on thread count, on interruptions or on the grid an earlier run had.
 //!
-//! The parts: [`table`] is the file format, [`journal`] reads back what a run finished and
-//! rewrites atomically, [`summary`] condenses realizations, [`merge`] joins shards; this module
-//! schedules the work.
+//! A case's identity covers what changes its numbers: the scenario, the content of the files
+//! it refers to, [`crate::study::NUMERICS_VERSION`] and how the sweep computes it
+//! (superposition, direct, or a branch of a longer viaduct), so a resumed file equals a fresh
+//! one byte for byte.
+//!
+//! The parts: [`table`] is the file format, `journal` holds, reads back and rewrites the file,
+//! [`summary`] condenses realizations, [`merge`] joins shards; this module schedules the work.
 
 use std::collections::{BTreeMap, HashMap, HashSet};
-use std::io::Write;
 use std::path::PathBuf;
-use std::time::Instant;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc::RecvTimeoutError;
+use std::time::{Duration, Instant};
 
 use kane_core::StaticLoads;
 use kane_core::numeric::LinearVehicle;
 use rayon::prelude::*;
 
 use crate::crossing::scenario::Scenario;
+use crate::files::FileError;
 use crate::study::batch::{BatchError, GroupResult, Mode, cost, plan, run_group};
-use crate::study::{Case, Study, StudyError, groups, stable_id};
+use crate::study::{Case, FileDigests, Study, StudyError, case_identity, groups, stable_id};
 
-pub mod journal;
+mod journal;
 pub mod merge;
 pub mod summary;
 pub mod table;
 
-use journal::resume_state;
-pub use journal::write_atomic;
-pub use merge::merge;
+use journal::{Journal, resume};
+pub use merge::{MergeReport, merge, merge_with};
 pub use summary::{quantile, summary, summary_path};
 use table::sorted;
-pub use table::{HEADER, SweepTable, rows};
+pub use table::{HEADER, StudyMark, SweepTable, failed_rows, rows};
+
+/// Most worker threads a sweep starts: beyond the cores of any one machine, each thread only
+/// adds its stack and a share of the memory of the crossings in flight.
+pub const MAX_THREADS: usize = 1024;
+
+/// Size limit of a sweep file read back (resume, merge): a million cases of two spans are
+/// about 0.8 GB.
+pub const MAX_SWEEP_FILE_BYTES: u64 = 2 << 30;
 
 /// Why a sweep failed.
 #[derive(Debug, thiserror::Error)]
@@ -75,9 +92,78 @@ pub enum SweepError {
         /// What is wrong.
         reason: String,
     },
+    /// Another sweep holds the output file.
+    #[error(
+        "`{path}` is being written by another sweep (it holds the file's lock); wait for it to \
+         finish, or choose another --out"
+    )]
+    Busy {
+        /// The file.
+        path: String,
+    },
+    /// The output file holds rows of cases the study does not define.
+    #[error(
+        "`{path}` holds {rows} rows of cases this study does not define (other parameters, \
+         another vehicle or table content, another shard, or an older solver); the file is \
+         kept as it is. Choose another --out, or pass --discard-stale to drop those rows"
+    )]
+    Stale {
+        /// The file.
+        path: String,
+        /// Rows of other cases.
+        rows: usize,
+    },
+    /// A thread count outside `1..=MAX_THREADS`.
+    #[error("--threads {requested}: need 1 to {MAX_THREADS}")]
+    Threads {
+        /// The count asked for.
+        requested: usize,
+    },
+    /// Shards that do not make one complete study.
+    #[error(
+        "{} of the study's {total} cases are missing or failed ({}); the merged file would \
+         be incomplete. Run or resume the missing shards, or pass --allow-incomplete",
+        .missing.len(), list_cases(.missing)
+    )]
+    Incomplete {
+        /// Indices of the missing or failed cases.
+        missing: Vec<usize>,
+        /// Cases of the study.
+        total: usize,
+    },
+    /// Cases failed in a sweep that went on ([`SweepOptions::keep_going`]).
+    #[error(
+        "{failed} cases failed (their rows in `{path}` give the reason in the `error` column); \
+         running the same command again retries them"
+    )]
+    Failed {
+        /// Cases that failed.
+        failed: usize,
+        /// The sweep file.
+        path: String,
+    },
+    /// A file could not be read or written.
+    #[error(transparent)]
+    File(#[from] FileError),
     /// Input/output.
     #[error(transparent)]
     Io(#[from] std::io::Error),
+}
+
+/// `case 3, 7, 12 and 40 more`.
+pub(crate) fn list_cases(cases: &[usize]) -> String {
+    let shown: Vec<String> = cases.iter().take(10).map(usize::to_string).collect();
+    let more = cases.len().saturating_sub(10);
+    format!(
+        "case{} {}{}",
+        if cases.len() == 1 { "" } else { "s" },
+        shown.join(", "),
+        if more > 0 {
+            format!(" and {more} more")
+        } else {
+            String::new()
+        }
+    )
 }
 
 /// Why a `K/N` shard is unusable.
@@ -126,7 +212,7 @@ impl std::str::FromStr for Shard {
 pub const SYNC_INTERVAL: std::time::Duration = std::time::Duration::from_secs(2);
 
 /// Options of [`sweep`].
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Default)]
 pub struct SweepOptions {
     /// Output CSV (also the journal).
     pub out: PathBuf,
@@ -136,6 +222,12 @@ pub struct SweepOptions {
     pub threads: Option<usize>,
     /// Stop after this many groups (for tests of interruption).
     pub max_groups: Option<usize>,
+    /// Record a case that fails (with its reason, in the `error` column) and go on, instead of
+    /// stopping at the first; the report counts them and a resume retries them.
+    pub keep_going: bool,
+    /// Drop the rows of cases the study does not define from an existing file (the
+    /// `--discard-stale` option), instead of refusing the file.
+    pub discard_stale: bool,
 }
 
 /// What a sweep did.
@@ -153,7 +245,13 @@ pub struct SweepReport {
     pub steps: u64,
     /// Wall time, s.
     pub seconds: f64,
-    /// Whether every case of the shard is in the file.
+    /// Cases that failed now (with [`SweepOptions::keep_going`]).
+    pub failed: usize,
+    /// Whole rows found in the file that were not valid (their cases ran again).
+    pub rejected_rows: usize,
+    /// Rows of cases the study does not define, dropped ([`SweepOptions::discard_stale`]).
+    pub discarded_rows: usize,
+    /// Whether every case of the shard is in the file, none failed.
     pub complete: bool,
 }
 
@@ -207,6 +305,76 @@ pub fn sweep(
     sweep_with_progress(study, opts, resolve, &mut Silent)
 }
 
+/// How the sweep computes a case; part of its identity, since the ways agree to about 1e-12
+/// but not bit for bit.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Method {
+    /// Superposition of the crossings of its group.
+    Superpose,
+    /// One crossing of its own.
+    Direct,
+    /// A branch of one crossing of a viaduct of this many equal spans.
+    Prefix(usize),
+}
+
+/// The key of cases that differ only in their number of equal spans.
+fn prefix_key(s: &Scenario) -> Option<String> {
+    if s.span_lengths_m.is_some() {
+        return None;
+    }
+    let mut k = s.clone();
+    k.spans = 0;
+    Some(k.to_ron())
+}
+
+/// How each case of `cases` (grid order) is computed. Decided on whole groups and the whole
+/// study, so that shards and resumed runs compute each case the same way.
+fn methods(cases: &[Case]) -> Vec<Method> {
+    let mut out = vec![Method::Direct; cases.len()];
+    // Viaducts of 1..=n_max equal spans that differ only in the number of spans run as one
+    // long crossing with branches ([`crate::study::batch::prefix_viaducts`]).
+    let mut prefix: BTreeMap<String, (usize, HashSet<usize>)> = BTreeMap::new();
+    let mut direct = Vec::new();
+    for r in groups(cases) {
+        let full: Vec<_> = cases[r.clone()]
+            .iter()
+            .map(|c| c.scenario.clone())
+            .collect();
+        if plan(&full) == Mode::Direct {
+            for c in &cases[r] {
+                direct.push(c.index);
+                if let Some(k) = prefix_key(&c.scenario) {
+                    let e = prefix.entry(k).or_default();
+                    e.0 = e.0.max(c.scenario.spans);
+                    e.1.insert(c.scenario.spans);
+                }
+            }
+        } else {
+            for c in &cases[r] {
+                out[c.index] = Method::Superpose;
+            }
+        }
+    }
+    prefix.retain(|_, e| e.1.len() > 1);
+    for i in direct {
+        if let Some(e) = prefix_key(&cases[i].scenario).and_then(|k| prefix.get(&k)) {
+            out[i] = Method::Prefix(e.0);
+        }
+    }
+    out
+}
+
+/// An error and its causes on one line.
+fn chain(e: &dyn std::error::Error) -> String {
+    let mut s = e.to_string();
+    let mut cur = e.source();
+    while let Some(c) = cur {
+        s += &format!(": {c}");
+        cur = c.source();
+    }
+    s
+}
+
 /// [`sweep`], telling `progress` how far it has got.
 pub fn sweep_with_progress(
     study: &Study,
@@ -215,6 +383,11 @@ pub fn sweep_with_progress(
     progress: &mut dyn Progress,
 ) -> Result<SweepReport, SweepError> {
     let t0 = Instant::now();
+    if let Some(t) = opts.threads
+        && !(1..=MAX_THREADS).contains(&t)
+    {
+        return Err(SweepError::Threads { requested: t });
+    }
     let mut cases = study.cases()?;
     // Vehicles, once each, keyed by name and static loads. Cases that leave the static loads
     // to the vehicle get the vehicle's choice first, so that each case records what runs.
@@ -239,64 +412,63 @@ pub fn sweep_with_progress(
             }
         };
         c.scenario.static_loads = Some(loads);
-        c.id = stable_id(&c.scenario.to_ron());
     }
-    let all_groups = groups(&cases);
-    let mine: Vec<std::ops::Range<usize>> = all_groups
+    // Identities: what ran (static loads resolved) and how.
+    let how = methods(&cases);
+    let mut digests = FileDigests::default();
+    for (c, m) in cases.iter_mut().zip(&how) {
+        c.id = stable_id(&format!(
+            "{} {m:?}",
+            case_identity(&c.scenario, &mut digests)?
+        ));
+    }
+    let mark = StudyMark {
+        id: stable_id(
+            &cases
+                .iter()
+                .map(|c| c.id.as_str())
+                .collect::<Vec<_>>()
+                .join(","),
+        ),
+        cases: cases.len(),
+    };
+    let mine: Vec<std::ops::Range<usize>> = groups(&cases)
         .into_iter()
         .enumerate()
         .filter(|(g, _)| opts.shard.is_none_or(|s| g % s.n == s.k - 1))
         .map(|(_, r)| r)
         .collect();
-    let want: HashMap<String, usize> = mine
+    let want: HashMap<String, &Case> = mine
         .iter()
         .flat_map(|r| cases[r.clone()].iter())
-        .map(|c| (c.id.clone(), c.scenario.lengths().len()))
+        .map(|c| (c.id.clone(), c))
         .collect();
     let ncases = want.len();
-    let (done, kept) = match resume_state(&opts.out, &want)? {
-        Some((d, k)) => (d, k),
-        None => (HashSet::new(), format!("{HEADER}\n")),
-    };
-    write_atomic(&opts.out, &kept)?;
-    let resumed = done.len();
-    // Work items: (mode from the full group, remaining cases).
-    // Work items: (mode, cases, n_max); n_max > 0 marks viaducts of 1..=n_max equal spans that
-    // differ only in the number of spans, run as one long crossing with branches
-    // ([`crate::study::batch::prefix_viaducts`]); n_max comes from the whole study.
-    let prefix_key = |s: &crate::crossing::scenario::Scenario| -> Option<String> {
-        if s.span_lengths_m.is_some() {
-            return None;
-        }
-        let mut k = s.clone();
-        k.spans = 0;
-        Some(k.to_ron())
-    };
-    let mut prefix: BTreeMap<String, (usize, HashSet<usize>)> = BTreeMap::new();
-    for r in groups(&cases) {
-        let full: Vec<_> = cases[r.clone()]
-            .iter()
-            .map(|c| c.scenario.clone())
-            .collect();
-        if plan(&full) == Mode::Direct {
-            for c in &cases[r] {
-                if let Some(k) = prefix_key(&c.scenario) {
-                    let e = prefix.entry(k).or_default();
-                    e.0 = e.0.max(c.scenario.spans);
-                    e.1.insert(c.scenario.spans);
-                }
-            }
-        }
+
+    let (mut journal, text) = Journal::open(&opts.out)?;
+    let state = resume(&opts.out, &text, &want, &mark)?;
+    if state.foreign > 0 && !opts.discard_stale {
+        return Err(SweepError::Stale {
+            path: opts.out.display().to_string(),
+            rows: state.foreign,
+        });
     }
-    prefix.retain(|_, e| e.1.len() > 1);
-    let mut held: BTreeMap<String, Vec<&Case>> = BTreeMap::new();
+    if state.kept != text {
+        journal.replace(&state.kept)?;
+    }
+    let done = state.done;
+    let mut report = SweepReport {
+        cases: ncases,
+        resumed: done.len(),
+        rejected_rows: state.rejected,
+        discarded_rows: state.foreign,
+        ..Default::default()
+    };
+
+    // Work items: (mode, cases, n_max); n_max > 0 marks a branch of a viaduct of n_max spans.
+    let mut held: BTreeMap<String, (usize, Vec<&Case>)> = BTreeMap::new();
     let mut work: Vec<(Mode, Vec<&Case>, usize)> = Vec::new();
     for r in &mine {
-        let full: Vec<_> = cases[r.clone()]
-            .iter()
-            .map(|c| c.scenario.clone())
-            .collect();
-        let mode = plan(&full);
         let rest: Vec<&Case> = cases[r.clone()]
             .iter()
             .filter(|c| !done.contains(&c.id))
@@ -304,20 +476,23 @@ pub fn sweep_with_progress(
         if rest.is_empty() {
             continue;
         }
-        match mode {
-            Mode::Superpose => work.push((mode, rest, 0)),
-            Mode::Direct => {
-                for c in rest {
-                    match prefix_key(&c.scenario).filter(|k| prefix.contains_key(k)) {
-                        Some(k) => held.entry(k).or_default().push(c),
-                        None => work.push((mode, vec![c], 0)),
-                    }
+        if how[r.start] == Method::Superpose {
+            work.push((Mode::Superpose, rest, 0));
+            continue;
+        }
+        for c in rest {
+            match (how[c.index], prefix_key(&c.scenario)) {
+                (Method::Prefix(n_max), Some(k)) => {
+                    let e = held.entry(k).or_default();
+                    e.0 = n_max;
+                    e.1.push(c);
                 }
+                _ => work.push((Mode::Direct, vec![c], 0)),
             }
         }
     }
-    for (k, cs) in held {
-        work.push((Mode::Direct, cs, prefix[&k].0));
+    for (_, (n_max, cs)) in held {
+        work.push((Mode::Direct, cs, n_max));
     }
     if let Some(m) = opts.max_groups {
         work.truncate(m);
@@ -334,14 +509,6 @@ pub fn sweep_with_progress(
         }
     }
     let todo: usize = work.iter().map(|w| w.1.len()).sum();
-    let expected_crossings: usize = work
-        .iter()
-        .map(|(m, cs, _)| {
-            let sc: Vec<_> = cs.iter().map(|c| c.scenario.clone()).collect();
-            cost(&sc, *m).0
-        })
-        .sum();
-    let mut file = std::fs::OpenOptions::new().append(true).open(&opts.out)?;
     progress.start(todo as u64);
     let pool = {
         let mut b = rayon::ThreadPoolBuilder::new();
@@ -351,121 +518,156 @@ pub fn sweep_with_progress(
         b.build()
             .map_err(|e| std::io::Error::other(e.to_string()))?
     };
-    type Msg = Result<(String, usize, usize, u64), SweepError>;
+    // (work item, its rows, crossings, steps) or the item's failure.
+    type Msg = (usize, Result<(String, usize, u64), BatchError>);
     let (tx, rx) = std::sync::mpsc::channel::<Msg>();
-    let mut report = SweepReport {
-        cases: ncases,
-        resumed,
-        ..Default::default()
-    };
+    let stop = AtomicBool::new(false);
     let mut first_error = None;
-    let mut last_sync = Instant::now();
     std::thread::scope(|scope| {
         let work = &work;
         let vehicles = &vehicles;
+        let (stop, mark) = (&stop, &mark);
         scope.spawn(move || {
             pool.install(|| {
-                work.par_iter().for_each_with(tx, |tx, (mode, cs, n_max)| {
-                    let s0 = &cs[0].scenario;
-                    let v = &vehicles[&key(s0)];
-                    let sc: Vec<_> = cs.iter().map(|c| c.scenario.clone()).collect();
-                    let result = if *n_max > 0 {
-                        crate::study::batch::prefix_viaducts(s0, v, *n_max).map(|g| GroupResult {
-                            dt: g.dt,
-                            case_results: cs
-                                .iter()
-                                .map(|c| g.case_results[c.scenario.spans - 1].clone())
-                                .collect(),
-                        })
-                    } else {
-                        run_group(&sc, v, *mode)
-                    };
-                    let msg = match result {
-                        Ok(GroupResult {
-                            dt,
-                            case_results: spans,
-                        }) => {
-                            let mut text = String::new();
-                            let mut steps = 0u64;
-                            let dur = |s: &crate::crossing::scenario::Scenario| -> f64 {
-                                let l: f64 =
-                                    s.lengths().iter().sum::<f64>() + s.approach_m + s.departure_m;
-                                l / s.speed_ms()
-                            };
-                            for (c, sp) in cs.iter().zip(&spans) {
-                                text.push_str(&rows(c, dt, sp));
-                            }
-                            let n = if *n_max > 0 { 1 } else { cost(&sc, *mode).0 };
-                            if dt > 0.0 {
-                                let long = crate::crossing::scenario::Scenario {
-                                    spans: (*n_max).max(1),
-                                    ..s0.clone()
-                                };
-                                let d = if *n_max > 0 { dur(&long) } else { dur(s0) };
-                                steps = (n as f64 * d / dt) as u64;
-                            }
-                            Ok((text, cs.len(), n, steps))
+                work.par_iter()
+                    .enumerate()
+                    .for_each_with(tx, |tx, (w, (mode, cs, n_max))| {
+                        if stop.load(Ordering::Relaxed) {
+                            return;
                         }
-                        Err(source) => Err(SweepError::Case {
-                            index: cs[0].index,
-                            id: cs[0].id.clone(),
-                            source,
-                        }),
-                    };
-                    let _ = tx.send(msg);
-                });
+                        let result = run_item(*mode, cs, *n_max, &vehicles[&key(&cs[0].scenario)]);
+                        let msg = result.map(|(dt, spans, n, steps)| {
+                            let mut text = String::new();
+                            for (c, sp) in cs.iter().zip(&spans) {
+                                text.push_str(&rows(c, mark, dt, sp));
+                            }
+                            (text, n, steps)
+                        });
+                        let _ = tx.send((w, msg));
+                    });
             });
         });
-        for msg in rx {
-            match msg {
-                Ok((text, n, crossings, steps)) => {
-                    if first_error.is_some() {
-                        continue;
-                    }
-                    // Written at once (survives kill -9); flushed to disk at most every
-                    // SYNC_INTERVAL (survives a power cut except for the last interval).
-                    let synced = file.write_all(text.as_bytes()).and_then(|_| {
-                        if last_sync.elapsed() >= SYNC_INTERVAL {
-                            last_sync = Instant::now();
-                            file.sync_data()
-                        } else {
-                            Ok(())
+        // The writer: appends each group's rows as it comes, and syncs on a timer, whether or
+        // not more rows come (a slow group does not hold back the sync of the rows before it).
+        let mut last_sync = Instant::now();
+        let mut dirty = false;
+        loop {
+            let wait = if dirty {
+                SYNC_INTERVAL.saturating_sub(last_sync.elapsed())
+            } else {
+                Duration::from_secs(3600)
+            };
+            match rx.recv_timeout(wait) {
+                Ok((w, msg)) if first_error.is_none() => {
+                    let cs = &work[w].1;
+                    let (text, computed, crossings, steps) = match msg {
+                        Ok((text, crossings, steps)) => (text, cs.len(), crossings, steps),
+                        Err(source) if opts.keep_going => {
+                            let why = chain(&source);
+                            let text: String =
+                                cs.iter().map(|c| failed_rows(c, &mark, &why)).collect();
+                            report.failed += cs.len();
+                            (text, 0, 0, 0)
                         }
-                    });
-                    if let Err(e) = synced {
-                        first_error = Some(SweepError::Io(e));
+                        Err(source) => {
+                            first_error = Some(SweepError::Case {
+                                index: cs[0].index,
+                                id: cs[0].id.clone(),
+                                source,
+                            });
+                            stop.store(true, Ordering::Relaxed);
+                            continue;
+                        }
+                    };
+                    if let Err(e) = journal.append(&text) {
+                        first_error = Some(e);
+                        stop.store(true, Ordering::Relaxed);
                         continue;
                     }
-                    report.computed += n;
+                    dirty = true;
+                    report.computed += computed;
                     report.crossings += crossings;
                     report.steps += steps;
-                    progress.advance(n as u64);
+                    progress.advance(cs.len() as u64);
                 }
-                Err(e) => {
-                    if first_error.is_none() {
-                        first_error = Some(e);
-                    }
+                Ok(_) | Err(RecvTimeoutError::Timeout) => {}
+                Err(RecvTimeoutError::Disconnected) => break,
+            }
+            if dirty && last_sync.elapsed() >= SYNC_INTERVAL && first_error.is_none() {
+                if let Err(e) = journal.sync() {
+                    first_error = Some(e);
+                    stop.store(true, Ordering::Relaxed);
                 }
+                last_sync = Instant::now();
+                dirty = false;
             }
         }
     });
     progress.finish();
-    file.sync_data()?;
     if let Some(e) = first_error {
+        // The whole rows written so far are kept for a resume.
+        let _ = journal.sync();
         return Err(e);
     }
-    let _ = expected_crossings;
+    journal.sync()?;
     report.complete = report.resumed + report.computed == ncases;
-    if report.complete {
-        let text = std::fs::read_to_string(&opts.out)?;
-        write_atomic(&opts.out, &sorted(&text))?;
-        if study.realizations > 1 {
-            write_atomic(
-                &summary_path(&opts.out),
-                &summary(&SweepTable::read(&opts.out)?),
-            )?;
+    if report.resumed + report.computed + report.failed == ncases {
+        journal.replace(&sorted(&journal.text()?))?;
+        if report.complete && study.realizations > 1 {
+            let text = summary(&SweepTable::parse(&journal.text()?));
+            crate::files::write_atomic(&summary_path(&opts.out), text.as_bytes())?;
         }
     }
     report.seconds = t0.elapsed().as_secs_f64();
     Ok(report)
+}
+
+/// Compute one work item: its time step, each case's span results, the crossings it took and
+/// the time steps integrated.
+fn run_item(
+    mode: Mode,
+    cs: &[&Case],
+    n_max: usize,
+    v: &LinearVehicle,
+) -> Result<
+    (
+        f64,
+        Vec<Vec<crate::crossing::response::SpanResult>>,
+        usize,
+        u64,
+    ),
+    BatchError,
+> {
+    let s0 = &cs[0].scenario;
+    let sc: Vec<_> = cs.iter().map(|c| c.scenario.clone()).collect();
+    let GroupResult { dt, case_results } = if n_max > 0 {
+        let g = crate::study::batch::prefix_viaducts(s0, v, n_max)?;
+        GroupResult {
+            dt: g.dt,
+            case_results: cs
+                .iter()
+                .map(|c| g.case_results[c.scenario.spans - 1].clone())
+                .collect(),
+        }
+    } else {
+        run_group(&sc, v, mode)?
+    };
+    let dur = |s: &Scenario| -> f64 {
+        let l: f64 = s.lengths().iter().sum::<f64>() + s.approach_m + s.departure_m;
+        l / s.speed_ms()
+    };
+    let n = if n_max > 0 { 1 } else { cost(&sc, mode).0 };
+    let mut steps = 0;
+    if dt > 0.0 {
+        let d = if n_max > 0 {
+            dur(&Scenario {
+                spans: n_max,
+                ..s0.clone()
+            })
+        } else {
+            dur(s0)
+        };
+        steps = (n as f64 * d / dt) as u64;
+    }
+    Ok((dt, case_results, n, steps))
 }

@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use super::table::SweepTable;
 
 /// Input columns that identify a Monte Carlo cell (all inputs but realization and seed).
-const CELL_COLUMNS: [&str; 16] = [
+const CELL_COLUMNS: [&str; 18] = [
     "vehicle",
     "static_loads",
     "spans",
@@ -18,9 +18,11 @@ const CELL_COLUMNS: [&str; 16] = [
     "damping_ratio",
     "speed_kmh",
     "hog_mm",
+    "hog_csv",
     "roughness",
     "approach_m",
     "departure_m",
+    "profile_csv",
     "dt_s",
     "static_method",
     "span",

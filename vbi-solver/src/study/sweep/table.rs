@@ -1,6 +1,6 @@
 //! The sweep file format: one header line, then one row per case and span with every input in
-//! its own column. Numbers print in Rust's shortest round-trip form, so a value read back is
-//! bit-identical.
+//! its own column, the results, the error of a failed case, and the study the row belongs to.
+//! Numbers print in Rust's shortest round-trip form, so a value read back is bit-identical.
 
 use std::fmt::Write as _;
 use std::path::Path;
@@ -10,40 +10,97 @@ use crate::crossing::response::SpanResult;
 use crate::study::Case;
 
 /// Columns of a sweep file.
-pub const HEADER: &str = "case,case_id,vehicle,static_loads,spans,span_length_m,mass_per_length_kg_m,flexural_rigidity_nm2,modes,damping_ratio,speed_kmh,hog_mm,roughness,realization,seed,approach_m,departure_m,dt_s,static_method,span,daf,daf_deflection,max_total_moment_nm,max_static_moment_nm,max_total_deflection_m,max_static_deflection_m,max_abs_acceleration_ms2";
+pub const HEADER: &str = "case,case_id,vehicle,static_loads,spans,span_length_m,mass_per_length_kg_m,flexural_rigidity_nm2,modes,damping_ratio,speed_kmh,hog_mm,hog_csv,roughness,realization,seed,profile_csv,approach_m,departure_m,dt_s,static_method,span,daf,daf_deflection,max_total_moment_nm,max_static_moment_nm,max_total_deflection_m,max_static_deflection_m,max_abs_acceleration_ms2,error,study_id,study_cases";
 
-/// Format one case's rows.
-pub fn rows(case: &Case, dt: f64, spans: &[SpanResult]) -> String {
+/// Number of columns of [`HEADER`].
+pub const COLUMNS: usize = 32;
+/// Column of the case index.
+pub(super) const CASE: usize = 0;
+/// Column of the case identity.
+pub(super) const CASE_ID: usize = 1;
+/// Column of the time step.
+pub(super) const DT: usize = 19;
+/// Column of the span index.
+pub(super) const SPAN: usize = 21;
+/// The result columns.
+pub(super) const RESULTS: std::ops::Range<usize> = 22..29;
+/// Column of the error of a failed case (empty when it ran).
+pub(super) const ERROR: usize = 29;
+/// Column of the study identity.
+pub(super) const STUDY_ID: usize = 30;
+/// Column of the number of cases of the study.
+pub(super) const STUDY_CASES: usize = 31;
+
+/// The study a row belongs to: its identity (a hash of every case identity in grid order) and
+/// its number of cases, so that `merge` can tell shards of one study and name missing cases.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct StudyMark {
+    /// 16 hex digits.
+    pub id: String,
+    /// Cases of the whole study (every shard).
+    pub cases: usize,
+}
+
+/// Text safe in one CSV field: no separators or line ends.
+pub(super) fn field_text(s: &str) -> String {
+    s.replace(',', ";").replace(['\n', '\r'], " ")
+}
+
+/// The input columns of `case` for span `k` (1-based), `case` to `span`, with time step `dt`
+/// (empty when unknown, as for a failed case).
+pub(super) fn inputs(case: &Case, k: usize, dt: Option<f64>) -> Vec<String> {
     let s = &case.scenario;
     let lengths = s.lengths();
+    let length = lengths[k - 1];
+    let path = |p: &Option<std::path::PathBuf>| {
+        p.as_ref()
+            .map_or(String::new(), |p| field_text(&p.display().to_string()))
+    };
+    vec![
+        case.index.to_string(),
+        case.id.clone(),
+        field_text(&s.vehicle),
+        // What ran: the sweep resolves every case's static loads before it runs them.
+        s.static_loads.map_or(String::new(), |l| format!("{l:?}")),
+        lengths.len().to_string(),
+        length.to_string(),
+        s.mass_per_length_kg_m.to_string(),
+        s.flexural_rigidity_nm2.to_string(),
+        s.modes.to_string(),
+        // A full damping model (per mode, Rayleigh) is not one ratio: left empty.
+        if s.damping.is_some() {
+            String::new()
+        } else {
+            s.damping_ratio.to_string()
+        },
+        s.speed_kmh.to_string(),
+        // A hog table is not one height: `hog_mm` is empty and `hog_csv` names the table.
+        if s.hog_csv.is_some() {
+            String::new()
+        } else {
+            s.hog_mm.unwrap_or(length / 400.0 * 1000.0).to_string()
+        },
+        path(&s.hog_csv),
+        s.roughness.map_or("none".to_string(), |c| format!("{c:?}")),
+        case.realization.to_string(),
+        (if s.roughness.is_some() { s.seed } else { 0 }).to_string(),
+        path(&s.profile_csv),
+        s.approach_m.to_string(),
+        s.departure_m.to_string(),
+        dt.map_or(String::new(), |d| d.to_string()),
+        format!("{:?}", s.static_method),
+        k.to_string(),
+    ]
+}
+
+/// Format one case's rows.
+pub fn rows(case: &Case, study: &StudyMark, dt: f64, spans: &[SpanResult]) -> String {
     let mut out = String::new();
     for r in spans {
-        let k = r.index - 1;
-        let hog = s.hog_mm.unwrap_or(lengths[k] / 400.0 * 1000.0);
         let _ = writeln!(
             out,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{:?},{},{},{},{},{},{},{},{}",
-            case.index,
-            case.id,
-            s.vehicle.replace(',', ";"),
-            // What ran: the sweep resolves every case's static loads before it runs them.
-            s.static_loads.map_or(String::new(), |l| format!("{l:?}")),
-            lengths.len(),
-            lengths[k],
-            s.mass_per_length_kg_m,
-            s.flexural_rigidity_nm2,
-            s.modes,
-            s.damping_ratio,
-            s.speed_kmh,
-            hog,
-            s.roughness.map_or("none".to_string(), |c| format!("{c:?}")),
-            case.realization,
-            if s.roughness.is_some() { s.seed } else { 0 },
-            s.approach_m,
-            s.departure_m,
-            dt,
-            s.static_method,
-            r.index,
+            "{},{},{},{},{},{},{},{},,{},{}",
+            inputs(case, r.index, Some(dt)).join(","),
             r.daf,
             r.daf_deflection,
             r.max_total_moment_nm,
@@ -51,6 +108,25 @@ pub fn rows(case: &Case, dt: f64, spans: &[SpanResult]) -> String {
             r.max_total_deflection_m,
             r.max_static_deflection_m,
             r.max_abs_acceleration,
+            study.id,
+            study.cases,
+        );
+    }
+    out
+}
+
+/// The rows of a case that failed: one per span, results empty, the reason in `error`.
+pub fn failed_rows(case: &Case, study: &StudyMark, reason: &str) -> String {
+    let mut out = String::new();
+    for k in 1..=case.scenario.lengths().len() {
+        let _ = writeln!(
+            out,
+            "{}{},{},{},{}",
+            inputs(case, k, None).join(","),
+            ",".repeat(RESULTS.len()),
+            field_text(reason),
+            study.id,
+            study.cases,
         );
     }
     out
@@ -71,9 +147,8 @@ impl SweepTable {
         self.columns.iter().position(|c| c == name)
     }
 
-    /// Read a sweep (or summary) CSV; incomplete last line dropped.
-    pub fn read(path: &Path) -> Result<SweepTable, SweepError> {
-        let text = std::fs::read_to_string(path)?;
+    /// Parse sweep (or summary) CSV text; an incomplete last line is dropped.
+    pub fn parse(text: &str) -> SweepTable {
         let mut lines = text.split_inclusive('\n');
         let head = lines.next().unwrap_or("");
         let columns: Vec<String> = head.trim_end().split(',').map(str::to_string).collect();
@@ -87,7 +162,13 @@ impl SweepTable {
             })
             .filter(|r| r.len() == columns.len())
             .collect();
-        Ok(SweepTable { columns, rows })
+        SweepTable { columns, rows }
+    }
+
+    /// Read a sweep (or summary) CSV (a bounded read, [`super::MAX_SWEEP_FILE_BYTES`]).
+    pub fn read(path: &Path) -> Result<SweepTable, SweepError> {
+        let text = crate::files::read_text(path, "sweep file", super::MAX_SWEEP_FILE_BYTES)?;
+        Ok(SweepTable::parse(&text))
     }
 
     /// Column `name` of every row as numbers (NaN where not a number).
@@ -104,18 +185,15 @@ impl SweepTable {
 pub(super) fn sorted(text: &str) -> String {
     let mut lines = text.split_inclusive('\n');
     let head = lines.next().unwrap_or("").to_string();
+    let key = |l: &str, c: usize| {
+        l.split(',')
+            .nth(c)
+            .and_then(|x| x.parse().ok())
+            .unwrap_or(usize::MAX)
+    };
     let mut rows: Vec<(usize, usize, &str)> = lines
         .filter(|l| l.ends_with('\n'))
-        .map(|l| {
-            let mut f = l.split(',');
-            let c = f.next().and_then(|x| x.parse().ok()).unwrap_or(usize::MAX);
-            let s = l
-                .split(',')
-                .nth(19)
-                .and_then(|x| x.parse().ok())
-                .unwrap_or(usize::MAX);
-            (c, s, l)
-        })
+        .map(|l| (key(l, CASE), key(l, SPAN), l))
         .collect();
     rows.sort_by_key(|r| (r.0, r.1));
     let mut out = head;
@@ -123,4 +201,25 @@ pub(super) fn sorted(text: &str) -> String {
         out.push_str(r.2);
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn column_constants_name_the_header() {
+        let h: Vec<&str> = HEADER.split(',').collect();
+        assert_eq!(h.len(), COLUMNS);
+        assert_eq!(
+            (h[CASE], h[CASE_ID], h[DT], h[SPAN]),
+            ("case", "case_id", "dt_s", "span")
+        );
+        assert_eq!(h[RESULTS.start], "daf");
+        assert_eq!(h[RESULTS.end - 1], "max_abs_acceleration_ms2");
+        assert_eq!(
+            (h[ERROR], h[STUDY_ID], h[STUDY_CASES]),
+            ("error", "study_id", "study_cases")
+        );
+    }
 }
