@@ -42,7 +42,7 @@ pub enum StudyError {
     /// A file the cases refer to (vehicle, hog or profile table) cannot be read for its
     /// identity.
     #[error(transparent)]
-    File(#[from] crate::files::FileError),
+    File(#[from] Box<crate::files::FileError>),
     /// More cases than one sweep holds in memory.
     #[error(
         "the study has {} cases, more than the {} one sweep holds in memory; split it into \
@@ -51,8 +51,8 @@ pub enum StudyError {
         .cases.map_or("more than 2^64".to_string(), |n| n.to_string()), MAX_CASES
     )]
     TooManyCases {
-        /// The number of cases (`None`: it overflows).
-        cases: Option<u128>,
+        /// The number of cases (`None`: more than `u64` counts).
+        cases: Option<u64>,
     },
     /// A case's scenario is invalid.
     #[error("study case {index}")]
@@ -166,8 +166,9 @@ pub struct Case {
 /// new ones.
 pub const NUMERICS_VERSION: u32 = 1;
 
-/// Most cases one study may have: the grid is held in memory (about 1 kB a case while a sweep
-/// runs), so a million cases is about a gigabyte.
+/// Most cases one study may have: the grid is held in memory (a million cases take about
+/// 360 MB and 9 s to build and validate), and a sweep keeps a few more copies of each case's
+/// identity.
 pub const MAX_CASES: usize = 1_000_000;
 
 /// Content digests of the files cases refer to, read once per path.
@@ -180,7 +181,8 @@ impl FileDigests {
         if let Some(d) = self.0.get(path) {
             return Ok(d.clone());
         }
-        let text = crate::files::read_text(path, what, crate::files::MAX_TABLE_BYTES)?;
+        let text =
+            crate::files::read_text(path, what, crate::files::MAX_TABLE_BYTES).map_err(Box::new)?;
         let d = stable_id(&text);
         self.0.insert(path.to_path_buf(), d.clone());
         Ok(d)
@@ -334,24 +336,20 @@ impl Study {
                 return Err(field(name, format!("the value {v} appears more than once")));
             }
         }
-        let len = |n: usize| n.max(1) as u128;
-        let roads: u128 = if self.roughness.is_empty() {
-            if self.base.roughness.is_some() {
-                self.realizations as u128
+        let len = |n: usize| n.max(1) as u64;
+        let real = self.realizations as u64;
+        // Realizations count only on rough roads.
+        let roads: Option<u64> = if self.roughness.is_empty() {
+            Some(if self.base.roughness.is_some() {
+                real
             } else {
                 1
-            }
+            })
         } else {
             self.roughness
                 .iter()
-                .map(|r| {
-                    if r.is_some() {
-                        self.realizations as u128
-                    } else {
-                        1
-                    }
-                })
-                .sum()
+                .map(|r| if r.is_some() { real } else { 1 })
+                .try_fold(0u64, |a, b| a.checked_add(b))
         };
         let n = [
             len(self.vehicle.len()),
@@ -362,9 +360,10 @@ impl Study {
             len(self.hog_mm.len().max(self.hog_l400.len())),
         ]
         .into_iter()
-        .try_fold(roads, |a, b| a.checked_mul(b));
+        .try_fold(roads.unwrap_or(u64::MAX), |a, b| a.checked_mul(b))
+        .filter(|_| roads.is_some());
         match n {
-            Some(n) if n <= MAX_CASES as u128 => Ok(n as usize),
+            Some(n) if n <= MAX_CASES as u64 => Ok(n as usize),
             cases => Err(StudyError::TooManyCases { cases }),
         }
     }
@@ -537,5 +536,57 @@ mod tests {
         assert_eq!(ids.len(), c.len());
         assert_eq!(groups(&c).len(), 2 + 2);
         assert_eq!(Study::from_ron(&s.to_ron()).unwrap(), s);
+    }
+
+    /// The count is the product of the axes (realizations only on rough roads), computed
+    /// without building the grid: a study of 10^12 cases is refused at once instead of
+    /// aborting on allocation; a repeated value is refused instead of giving two cases one
+    /// identity.
+    #[test]
+    fn count_caps_the_grid_and_refuses_repeated_values() {
+        let s = Study {
+            speed_kmh: vec![60.0, 80.0, 100.0],
+            hog_mm: vec![-10.0, 0.0],
+            roughness: vec![None, Some(IsoClass::B)],
+            realizations: 4,
+            ..Study::default()
+        };
+        // (1 smooth + 4 rough) x 3 speeds x 2 hogs.
+        assert_eq!(s.count().unwrap(), 30);
+        assert_eq!(s.cases().unwrap().len(), 30);
+        let huge = Study {
+            realizations: 1_000_000_000_000,
+            ..s.clone()
+        };
+        let e = huge.cases().unwrap_err();
+        assert!(matches!(e, StudyError::TooManyCases { .. }), "{e}");
+        assert!(e.to_string().contains("split it"), "{e}");
+        let twice = Study {
+            speed_kmh: vec![80.0, 80.0],
+            ..Study::default()
+        };
+        let e = twice.count().unwrap_err().to_string();
+        assert_eq!(
+            e,
+            "study field `speed_kmh`: the value 80 appears more than once"
+        );
+    }
+
+    /// The identity of a case follows the content of its vehicle file, not its path.
+    #[test]
+    fn identity_hashes_file_content() {
+        let d = tempfile::tempdir().unwrap();
+        let p = d.path().join("v.ron");
+        let s = Scenario {
+            vehicle: p.display().to_string(),
+            ..Scenario::default()
+        };
+        std::fs::write(&p, "one").unwrap();
+        let a = case_identity(&s, &mut FileDigests::default()).unwrap();
+        std::fs::write(&p, "two").unwrap();
+        let b = case_identity(&s, &mut FileDigests::default()).unwrap();
+        assert_ne!(a, b);
+        std::fs::write(&p, "one").unwrap();
+        assert_eq!(case_identity(&s, &mut FileDigests::default()).unwrap(), a);
     }
 }

@@ -27,9 +27,11 @@ pub(crate) fn run(args: MergeArgs) -> Result<(), CliError> {
     let file = args.out.display();
     if !r.missing.is_empty() {
         eprintln!(
-            "warning: {file} is incomplete: {} of {} cases missing or failed (--allow-incomplete)",
+            "warning: {file} is incomplete: {} of {} cases missing or failed ({}; \
+             --allow-incomplete)",
             r.missing.len(),
-            r.total
+            r.total,
+            vbi_solver::study::sweep::list_cases(&r.missing)
         );
     }
     eprintln!("{file}: {} of {} cases", r.cases, r.total);

@@ -55,7 +55,7 @@ pub use table::{HEADER, StudyMark, SweepTable, failed_rows, rows};
 pub const MAX_THREADS: usize = 1024;
 
 /// Size limit of a sweep file read back (resume, merge): a million cases of two spans are
-/// about 0.8 GB.
+/// about 0.6 GB.
 pub const MAX_SWEEP_FILE_BYTES: u64 = 2 << 30;
 
 /// Why a sweep failed.
@@ -144,14 +144,20 @@ pub enum SweepError {
     },
     /// A file could not be read or written.
     #[error(transparent)]
-    File(#[from] FileError),
+    File(Box<FileError>),
     /// Input/output.
     #[error(transparent)]
     Io(#[from] std::io::Error),
 }
 
-/// `case 3, 7, 12 and 40 more`.
-pub(crate) fn list_cases(cases: &[usize]) -> String {
+impl From<FileError> for SweepError {
+    fn from(e: FileError) -> SweepError {
+        SweepError::File(Box::new(e))
+    }
+}
+
+/// Case indices for a message, the first ten shown: `cases 3, 7, 12 and 40 more`.
+pub fn list_cases(cases: &[usize]) -> String {
     let shown: Vec<String> = cases.iter().take(10).map(usize::to_string).collect();
     let more = cases.len().saturating_sub(10);
     format!(
@@ -536,12 +542,12 @@ pub fn sweep_with_progress(
                             return;
                         }
                         let result = run_item(*mode, cs, *n_max, &vehicles[&key(&cs[0].scenario)]);
-                        let msg = result.map(|(dt, spans, n, steps)| {
+                        let msg = result.map(|r| {
                             let mut text = String::new();
-                            for (c, sp) in cs.iter().zip(&spans) {
-                                text.push_str(&rows(c, mark, dt, sp));
+                            for (c, sp) in cs.iter().zip(&r.spans) {
+                                text.push_str(&rows(c, mark, r.dt, sp));
                             }
-                            (text, n, steps)
+                            (text, r.crossings, r.steps)
                         });
                         let _ = tx.send((w, msg));
                     });
@@ -565,7 +571,7 @@ pub fn sweep_with_progress(
                         Err(source) if opts.keep_going => {
                             let why = chain(&source);
                             let text: String =
-                                cs.iter().map(|c| failed_rows(c, &mark, &why)).collect();
+                                cs.iter().map(|c| failed_rows(c, mark, &why)).collect();
                             report.failed += cs.len();
                             (text, 0, 0, 0)
                         }
@@ -622,22 +628,22 @@ pub fn sweep_with_progress(
     Ok(report)
 }
 
-/// Compute one work item: its time step, each case's span results, the crossings it took and
-/// the time steps integrated.
+/// What one work item gives: its time step, each case's span results, the crossings it took
+/// and the time steps integrated.
+struct ItemResult {
+    dt: f64,
+    spans: Vec<Vec<crate::crossing::response::SpanResult>>,
+    crossings: usize,
+    steps: u64,
+}
+
+/// Compute one work item.
 fn run_item(
     mode: Mode,
     cs: &[&Case],
     n_max: usize,
     v: &LinearVehicle,
-) -> Result<
-    (
-        f64,
-        Vec<Vec<crate::crossing::response::SpanResult>>,
-        usize,
-        u64,
-    ),
-    BatchError,
-> {
+) -> Result<ItemResult, BatchError> {
     let s0 = &cs[0].scenario;
     let sc: Vec<_> = cs.iter().map(|c| c.scenario.clone()).collect();
     let GroupResult { dt, case_results } = if n_max > 0 {
@@ -669,5 +675,10 @@ fn run_item(
         };
         steps = (n as f64 * d / dt) as u64;
     }
-    Ok((dt, case_results, n, steps))
+    Ok(ItemResult {
+        dt,
+        spans: case_results,
+        crossings: n,
+        steps,
+    })
 }
