@@ -65,8 +65,8 @@ const GRID: &[&str] = &[
     "3",
     "--speed-kmh",
     "40:120:4",
-    "--hog-mm",
-    "-20:20:10",
+    // `=`: a value that starts with `-` also parsed this way before `--hog-mm -20` did.
+    "--hog-mm=-20:20:10",
     "--roughness",
     "none,B",
     "--realizations",
