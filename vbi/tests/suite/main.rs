@@ -5,4 +5,5 @@
 
 mod cli_corpus;
 mod run_numerics;
+mod sweep_trust;
 mod table3;
