@@ -136,8 +136,9 @@ fn command_line_misuse() {
                 "--out",
                 missing_dir,
             ],
-            2,
-            "--out",
+            // An output that cannot be written is exit 1 in every subcommand, naming it.
+            1,
+            missing_dir,
         ),
         (&["run", "--speed-kmh", "fast"], 2, "--speed-kmh"),
         (&["run", "--speed-kmh", "-80"], 2, "speed_kmh"),
@@ -158,6 +159,113 @@ fn command_line_misuse() {
         ),
         (&["run", "--vehicle", "no-such-truck"], 2, "no-such-truck"),
         (&["run", "--no-such-flag"], 2, "--no-such-flag"),
+        // Counts are whole numbers: refused with what is wrong, never rounded.
+        (
+            &["run", "--spans", "1.6"],
+            2,
+            "'--spans <N>': must be a whole number (a fraction",
+        ),
+        (
+            &["run", "--spans", "2.0"],
+            2,
+            "'--spans <N>': must be written in digits",
+        ),
+        (
+            &["run", "--modes", "2.5"],
+            2,
+            "'--modes <N>': must be a whole number",
+        ),
+        (
+            &["run", "--modes", ""],
+            2,
+            "'--modes <N>': must be a whole number, not empty",
+        ),
+        (
+            &["run", "--seed", "-1"],
+            2,
+            "'--seed <S>': must be a whole number, zero or more",
+        ),
+        (
+            &["run", "--seed", "1e3"],
+            2,
+            "'--seed <S>': must be written in digits",
+        ),
+        // Options that a scenario field would override, or that would drop it, are refused
+        // with both named (the files are in `tests/corpus/args/`).
+        (
+            &[
+                "run",
+                "--scenario",
+                "args/span_list.ron",
+                "--span-length-m",
+                "40",
+            ],
+            2,
+            "option `--span-length-m` 40 conflicts with the scenario's `span_lengths_m` [20, 30]",
+        ),
+        (
+            &["run", "--scenario", "args/span_list.ron", "--spans", "3"],
+            2,
+            "option `--spans` 3 conflicts with the scenario's `span_lengths_m` [20, 30]",
+        ),
+        (
+            &[
+                "run",
+                "--scenario",
+                "args/damping_model.ron",
+                "--damping-ratio",
+                "0.02",
+            ],
+            2,
+            "option `--damping-ratio` 0.02 conflicts with the scenario's `damping`",
+        ),
+        (
+            &["run", "--scenario", "args/hog_table.ron", "--hog-mm", "5"],
+            2,
+            "option `--hog-mm` 5 conflicts with the scenario's `hog_csv` `args/hog.csv`",
+        ),
+        // A seed on a smooth road changes nothing: refused rather than ignored.
+        (
+            &["run", "--seed", "7"],
+            2,
+            "option `--seed` has no effect on a smooth road",
+        ),
+        // Benchmarks refuse what is absurd before running for hours.
+        (
+            &["bench", "derive", "--max-trailers", "100"],
+            2,
+            "'--max-trailers <N>': must be between 1 and 63 (a vehicle has at most 64 units",
+        ),
+        (
+            &["bench", "derive", "--max-trailers", "0"],
+            2,
+            "--max-trailers",
+        ),
+        (
+            &["bench", "derive", "--repeat", "0"],
+            2,
+            "'--repeat <N>': must be between 1 and 1000",
+        ),
+        (
+            &["bench", "crossing", "--repeat", "1000000"],
+            2,
+            "'--repeat <N>': must be between",
+        ),
+        (
+            &["bench", "crossing", "--repeat", "-1"],
+            2,
+            "'--repeat <N>'",
+        ),
+        (
+            &["reproduce", "fig5", "--threads", "0"],
+            2,
+            "'--threads <N>': must be between 1",
+        ),
+        (
+            &["reproduce", "fig5", "--threads", "1.5"],
+            2,
+            "'--threads <N>': must be a whole",
+        ),
     ];
     let mut failures = Vec::new();
     for (args, code, expect) in cases {
