@@ -1,10 +1,12 @@
 //! The `vbi` command line. Data goes to stdout, messages to stderr.
 //!
-//! Exit codes: 0 success, 2 bad input (usage, files, model or scenario errors),
-//! 3 numerical failure (instability, non-finite results), 1 anything else.
+//! Exit codes: 0 success (also when the reader of stdout has gone away, as in `vbi ... | head`),
+//! 2 bad input (usage, files, model or scenario errors), 3 numerical failure (instability,
+//! non-finite results), 1 anything else (an output that cannot be written).
 
 #![forbid(unsafe_code)]
 
+use std::io::Write;
 use std::process::ExitCode;
 
 use clap::Parser;
@@ -13,11 +15,16 @@ fn main() -> ExitCode {
     let cli = vbi::cli::Cli::parse();
     match vbi::cli::run(cli) {
         Ok(()) => ExitCode::SUCCESS,
+        // The reader of stdout is gone (`vbi run | head -1`): stop quietly, as Unix tools do.
+        Err(e) if e.is_closed_stdout() => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e}");
+            // Written by hand, ignoring errors: `eprintln!` panics when stderr is a closed
+            // pipe, and the exit code still tells what happened.
+            let mut err = std::io::stderr().lock();
+            let _ = writeln!(err, "error: {e}");
             let mut source = std::error::Error::source(&e);
             while let Some(s) = source {
-                eprintln!("  caused by: {s}");
+                let _ = writeln!(err, "  caused by: {s}");
                 source = s.source();
             }
             ExitCode::from(e.exit_code())

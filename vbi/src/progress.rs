@@ -2,7 +2,7 @@
 //! otherwise (so a log file of a batch job shows how far it got). The solver library reports
 //! progress through [`vbi_solver::study::sweep::Progress`] and prints nothing itself.
 
-use std::io::IsTerminal;
+use std::io::{IsTerminal, Write};
 use std::time::Instant;
 
 use vbi_solver::study::sweep::Progress;
@@ -54,7 +54,11 @@ impl Progress for SweepProgress {
             if after > before {
                 let el = t0.elapsed().as_secs_f64();
                 let eta = el / *done as f64 * (*total - *done) as f64;
-                eprintln!("{done}/{total} cases, {el:.1} s elapsed, ETA {eta:.1} s");
+                // Ignoring errors: `eprintln!` panics on a closed stderr.
+                let _ = writeln!(
+                    std::io::stderr(),
+                    "{done}/{total} cases, {el:.1} s elapsed, ETA {eta:.1} s"
+                );
             }
         }
     }

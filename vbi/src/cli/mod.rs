@@ -2,6 +2,7 @@
 
 use clap::{Parser, Subcommand};
 
+mod args;
 mod bench;
 mod merge;
 mod reproduce;
@@ -15,6 +16,20 @@ mod vehicle;
 pub struct Cli {
     #[command(subcommand)]
     command: Command,
+}
+
+impl Cli {
+    /// For `vbi run`, the scenario it would run (file or default, options applied, validated)
+    /// without running it; `None` for other subcommands. Lets tests throw argument vectors at
+    /// the option handling in-process.
+    pub fn run_scenario(
+        &self,
+    ) -> Option<Result<vbi_solver::crossing::scenario::Scenario, CliError>> {
+        match &self.command {
+            Command::Run(args) => Some(args.scenario()),
+            _ => None,
+        }
+    }
 }
 
 #[derive(Debug, Subcommand)]
@@ -96,8 +111,9 @@ pub enum CliError {
     /// The reproduction of the paper failed: bad input, numerically, or writing its files.
     #[error(transparent)]
     Reproduce(Box<crate::reproduce::ReproduceError>),
-    /// Output could not be written.
-    #[error("writing output")]
+    /// Standard output could not be written (a full disk, a closed pipe). Data go to stdout
+    /// through `writeln!(..)?`, which lands here; files have their own variants, which name them.
+    #[error("cannot write to stdout")]
     Io(#[from] std::io::Error),
 }
 
@@ -108,6 +124,13 @@ impl From<crate::reproduce::ReproduceError> for CliError {
 }
 
 impl CliError {
+    /// True when the reader of stdout has gone away (`vbi run | head -1`): the binary then
+    /// ends quietly with exit 0, as other Unix tools do. (Rust ignores `SIGPIPE`, so a write
+    /// to a closed pipe returns `EPIPE` instead of ending the process.)
+    pub fn is_closed_stdout(&self) -> bool {
+        matches!(self, CliError::Io(e) if e.kind() == std::io::ErrorKind::BrokenPipe)
+    }
+
     /// Process exit code: 2 bad input, 3 numerical failure, 1 other.
     pub fn exit_code(&self) -> u8 {
         use vbi_solver::crossing::integrate::IntegrationError;
