@@ -1,11 +1,14 @@
 //! `vbi run`: drive a vehicle over a viaduct and print the DAF of every span and the VAF.
 
+use std::io::Write;
 use std::path::PathBuf;
 
 use clap::Args;
 use kane_core::StaticLoads;
 
 use super::CliError;
+use super::args::whole;
+use kane_core::digits::Sig;
 use vbi_solver::bridge::profile::{IsoClass, parse_surface};
 use vbi_solver::crossing::response::StaticMethod;
 use vbi_solver::crossing::scenario::{Scenario, ScenarioRun};
@@ -21,7 +24,7 @@ pub struct RunArgs {
     #[arg(long, value_name = "NAME|FILE.ron")]
     vehicle: Option<String>,
     /// Number of equal spans.
-    #[arg(long)]
+    #[arg(long, value_name = "N", allow_negative_numbers = true, value_parser = whole::<usize>)]
     spans: Option<usize>,
     /// Span length, m.
     #[arg(long, value_name = "L", allow_negative_numbers = true)]
@@ -35,14 +38,14 @@ pub struct RunArgs {
     /// Road roughness: `none` or an ISO 8608 class A..H.
     #[arg(long, value_name = "none|A..H")]
     roughness: Option<Surface>,
-    /// Seed of the roughness realizations.
-    #[arg(long, value_name = "S")]
+    /// Seed of the roughness realizations (needs a rough road).
+    #[arg(long, value_name = "S", allow_negative_numbers = true, value_parser = whole::<u64>)]
     seed: Option<u64>,
     /// Bridge damping ratio (every mode).
     #[arg(long, value_name = "Z", allow_negative_numbers = true)]
     damping_ratio: Option<f64>,
     /// Modes per span.
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", allow_negative_numbers = true, value_parser = whole::<usize>)]
     modes: Option<usize>,
     /// Time step, s (default: min(1/20 of the period of the governing frequency, 1 ms)).
     #[arg(long, value_name = "S", allow_negative_numbers = true)]
@@ -75,8 +78,10 @@ impl std::str::FromStr for Surface {
 }
 
 impl RunArgs {
-    /// The scenario: file (or embedded default) with the options applied on top.
-    fn scenario(&self) -> Result<Scenario, CliError> {
+    /// The scenario: file (or embedded default) with the options applied on top, validated.
+    /// An option that the scenario would ignore, or that would silently drop a field the
+    /// scenario sets, is refused with both named: what runs is what the user wrote.
+    pub fn scenario(&self) -> Result<Scenario, CliError> {
         let mut s = match &self.scenario {
             Some(p) => {
                 let text = vbi_solver::files::read_text(
@@ -88,16 +93,15 @@ impl RunArgs {
             }
             None => Scenario::default(),
         };
+        self.refuse_conflicts(&s)?;
         if let Some(v) = &self.vehicle {
             s.vehicle = v.clone();
         }
         if let Some(n) = self.spans {
             s.spans = n;
-            s.span_lengths_m = None;
         }
         if let Some(l) = self.span_length_m {
             s.span_length_m = l;
-            s.span_lengths_m = None;
         }
         if let Some(v) = self.speed_kmh {
             s.speed_kmh = v;
@@ -109,11 +113,17 @@ impl RunArgs {
             s.roughness = r;
         }
         if let Some(v) = self.seed {
+            if s.roughness.is_none() {
+                return Err(CliError::Input(
+                    "option `--seed` has no effect on a smooth road: give `--roughness A..H` \
+                     or a scenario with `roughness`"
+                        .into(),
+                ));
+            }
             s.seed = v;
         }
         if let Some(z) = self.damping_ratio {
             s.damping_ratio = z;
-            s.damping = None;
         }
         if let Some(n) = self.modes {
             s.modes = n;
@@ -130,6 +140,55 @@ impl RunArgs {
         s.validate()?;
         Ok(s)
     }
+
+    /// Options that a field of the scenario file would override, or that would have to drop
+    /// it: the scenario's span list against `--spans`/`--span-length-m`, its damping model
+    /// against `--damping-ratio`, its hog table against `--hog-mm`.
+    fn refuse_conflicts(&self, s: &Scenario) -> Result<(), CliError> {
+        let conflict = |option: &str, value: String, field: &str, set: String| {
+            CliError::Input(format!(
+                "option `--{option}` {value} conflicts with the scenario's `{field}` {set}: \
+                 one would silently override the other, so give only one"
+            ))
+        };
+        if let Some(list) = &s.span_lengths_m {
+            let set = format!(
+                "[{}]",
+                list.iter()
+                    .map(|l| Sig(*l).to_string())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            );
+            if let Some(n) = self.spans {
+                return Err(conflict("spans", n.to_string(), "span_lengths_m", set));
+            }
+            if let Some(l) = self.span_length_m {
+                return Err(conflict(
+                    "span-length-m",
+                    Sig(l).to_string(),
+                    "span_lengths_m",
+                    set,
+                ));
+            }
+        }
+        if let (Some(z), Some(d)) = (self.damping_ratio, &s.damping) {
+            return Err(conflict(
+                "damping-ratio",
+                Sig(z).to_string(),
+                "damping",
+                format!("{d:?}"),
+            ));
+        }
+        if let (Some(h), Some(p)) = (self.hog_mm, &s.hog_csv) {
+            return Err(conflict(
+                "hog-mm",
+                Sig(h).to_string(),
+                "hog_csv",
+                format!("`{}`", p.display()),
+            ));
+        }
+        Ok(())
+    }
 }
 
 /// `vbi run`.
@@ -141,8 +200,12 @@ pub(crate) fn run(args: RunArgs) -> Result<(), CliError> {
         vaf,
         warnings,
     } = args.scenario()?.run(args.history.is_some())?;
-    for w in &warnings {
-        eprintln!("warning: {w}");
+    {
+        // Ignoring errors: `eprintln!` panics on a closed stderr.
+        let mut err = std::io::stderr().lock();
+        for w in &warnings {
+            let _ = writeln!(err, "warning: {w}");
+        }
     }
     if let (Some(path), Some(h)) = (&args.history, &main.history) {
         let f = std::fs::File::create(path).map_err(|source| CliError::Write {
@@ -152,8 +215,9 @@ pub(crate) fn run(args: RunArgs) -> Result<(), CliError> {
         let mut w = std::io::BufWriter::new(f);
         h.write_csv(&mut w)?;
     }
+    let mut out = std::io::stdout().lock();
     if args.json {
-        let out = serde_json::json!({
+        let json = serde_json::json!({
             "scenario": s,
             "dt_s": main.dt,
             "steps": main.steps,
@@ -162,12 +226,14 @@ pub(crate) fn run(args: RunArgs) -> Result<(), CliError> {
             "vaf": vaf,
             "warnings": warnings,
         });
-        println!(
+        writeln!(
+            out,
             "{}",
-            serde_json::to_string_pretty(&out).map_err(std::io::Error::other)?
-        );
+            serde_json::to_string_pretty(&json).map_err(std::io::Error::other)?
+        )?;
     } else {
-        println!(
+        writeln!(
+            out,
             "# {} over {} span(s) at {} km/h, hog {}, roughness {}, damping {}, {} modes, dt {:.3e} s, static {:?}, loads {:?}",
             s.vehicle,
             s.lengths().len(),
@@ -182,19 +248,20 @@ pub(crate) fn run(args: RunArgs) -> Result<(), CliError> {
             main.dt,
             s.static_method,
             s.resolved_static_loads()?,
-        );
-        println!("span  DAF     DAF_defl  M_total_kNm  M_static_kNm");
+        )?;
+        writeln!(out, "span  DAF     DAF_defl  M_total_kNm  M_static_kNm")?;
         for r in &main.span_results {
-            println!(
+            writeln!(
+                out,
                 "{:>4}  {:.4}  {:.4}    {:>11.1}  {:>12.1}",
                 r.index,
                 r.daf,
                 r.daf_deflection,
                 r.max_total_moment_nm / 1e3,
                 r.max_static_moment_nm / 1e3
-            );
+            )?;
         }
-        println!("single-span DAF {single:.4}; VAF {vaf:.4}");
+        writeln!(out, "single-span DAF {single:.4}; VAF {vaf:.4}")?;
     }
     Ok(())
 }
