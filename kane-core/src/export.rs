@@ -3,7 +3,7 @@
 //! JSON (`LinearVehicle::to_json_value`, `docs/json.md`) is the exchange form for programs;
 //! these two are for people who load matrices into an interactive session:
 //!
-//! * **NumPy `.npy`** ([`write_npy`]): one little-endian `float64` C-order file per matrix,
+//! * **NumPy `.npy`** ([`npy_files`]): one little-endian `float64` C-order file per matrix,
 //!   `numpy.load("M.npy")` in Python/SciPy, `npyz`/`ndarray-npy` in Rust, `npy-matlab` in
 //!   MATLAB. Bit-exact.
 //! * **MATLAB/Octave `.m`** ([`matlab_script`]): a script that defines the matrices as
@@ -22,10 +22,13 @@
 //!
 //! plus the DOF and axle names (`dofs.txt`, `axles.txt` beside the `.npy` files; cell arrays
 //! `dofs`, `axles` in the script).
+//!
+//! This module builds the files' contents and writes none itself: the caller owns the rules
+//! for outputs (links, special files, atomic replacement), as the `vbi` command line does
+//! through `vbi_solver::files`.
 
 use std::fmt::Write as _;
 use std::io;
-use std::path::{Path, PathBuf};
 
 use nalgebra::DMatrix;
 use npyz::WriterBuilder;
@@ -84,16 +87,14 @@ pub fn write_npy_matrix(w: impl io::Write, m: &DMatrix<f64>) -> io::Result<()> {
     writer.finish()
 }
 
-/// Write `M.npy`, `C.npy`, `K.npy`, `G.npy`, `Kw.npy`, `Cw.npy`, `tyres.npy`, `dofs.txt`
-/// and `axles.txt` into `dir` (created if missing). Returns the paths written.
-pub fn write_npy(lv: &LinearVehicle, dir: &Path) -> io::Result<Vec<PathBuf>> {
-    std::fs::create_dir_all(dir)?;
-    let mut paths = Vec::new();
+/// The files of the NumPy export, named and in order: `M.npy`, `C.npy`, `K.npy`, `G.npy`,
+/// `Kw.npy`, `Cw.npy`, `tyres.npy`, `dofs.txt` and `axles.txt` (one name a line).
+pub fn npy_files(lv: &LinearVehicle) -> io::Result<Vec<(String, Vec<u8>)>> {
+    let mut files = Vec::new();
     for (name, m) in named_matrices(lv) {
-        let p = dir.join(format!("{name}.npy"));
-        let f = io::BufWriter::new(std::fs::File::create(&p)?);
-        write_npy_matrix(f, &m)?;
-        paths.push(p);
+        let mut bytes = Vec::new();
+        write_npy_matrix(&mut bytes, &m)?;
+        files.push((format!("{name}.npy"), bytes));
     }
     for (file, names) in [
         ("dofs.txt", lv.dofs.clone()),
@@ -102,13 +103,11 @@ pub fn write_npy(lv: &LinearVehicle, dir: &Path) -> io::Result<Vec<PathBuf>> {
             lv.tyres.iter().map(|c| c.axle.clone()).collect(),
         ),
     ] {
-        let p = dir.join(file);
         let mut text = names.join("\n");
         text.push('\n');
-        std::fs::write(&p, text)?;
-        paths.push(p);
+        files.push((file.to_string(), text.into_bytes()));
     }
-    Ok(paths)
+    Ok(files)
 }
 
 fn matlab_string(s: &str) -> String {
@@ -154,12 +153,4 @@ pub fn matlab_script(lv: &LinearVehicle) -> String {
         let _ = writeln!(s, "];");
     }
     s
-}
-
-/// Write [`matlab_script`] to `dir/vehicle.m` (the directory is created if missing).
-pub fn write_matlab(lv: &LinearVehicle, dir: &Path) -> io::Result<PathBuf> {
-    std::fs::create_dir_all(dir)?;
-    let p = dir.join("vehicle.m");
-    std::fs::write(&p, matlab_script(lv))?;
-    Ok(p)
 }

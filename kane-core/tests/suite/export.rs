@@ -21,17 +21,11 @@ fn vehicles() -> Vec<LinearVehicle> {
     .collect()
 }
 
-fn tmpdir(tag: &str) -> std::path::PathBuf {
-    let d = std::env::temp_dir().join(format!("kane-export-{tag}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    d
-}
-
-fn read_npy(path: &std::path::Path) -> DMatrix<f64> {
-    let bytes = std::fs::read(path).unwrap();
+fn read_npy(files: &[(String, Vec<u8>)], name: &str) -> DMatrix<f64> {
+    let bytes = &files.iter().find(|(n, _)| n == name).expect(name).1;
     let npy = npyz::NpyFile::new(&bytes[..]).unwrap();
     let shape = npy.shape().to_vec();
-    assert_eq!(shape.len(), 2, "{}", path.display());
+    assert_eq!(shape.len(), 2, "{name}");
     assert_eq!(npy.order(), npyz::Order::C);
     let data: Vec<f64> = npy.into_vec().unwrap();
     DMatrix::from_row_slice(shape[0] as usize, shape[1] as usize, &data)
@@ -40,23 +34,23 @@ fn read_npy(path: &std::path::Path) -> DMatrix<f64> {
 #[test]
 fn npy_reads_back_bit_exact() {
     for lv in vehicles() {
-        let dir = tmpdir(&format!("npy-{}", lv.name));
-        let paths = export::write_npy(&lv, &dir).unwrap();
-        assert_eq!(paths.len(), 9);
+        let files = export::npy_files(&lv).unwrap();
+        assert_eq!(files.len(), 9);
         for (name, m) in export::named_matrices(&lv) {
-            let back = read_npy(&dir.join(format!("{name}.npy")));
+            let back = read_npy(&files, &format!("{name}.npy"));
             assert_eq!(back, m, "{} {name}", lv.name);
         }
-        assert_eq!(read_npy(&dir.join("M.npy")), lv.mass);
-        assert_eq!(read_npy(&dir.join("K.npy")), lv.stiffness);
-        let dofs = std::fs::read_to_string(dir.join("dofs.txt")).unwrap();
+        assert_eq!(read_npy(&files, "M.npy"), lv.mass);
+        assert_eq!(read_npy(&files, "K.npy"), lv.stiffness);
+        let dofs = std::str::from_utf8(&files.iter().find(|(n, _)| n == "dofs.txt").unwrap().1)
+            .unwrap()
+            .to_string();
         assert_eq!(dofs.lines().collect::<Vec<_>>(), lv.dofs);
-        let g = read_npy(&dir.join("G.npy"));
+        let g = read_npy(&files, "G.npy");
         assert_eq!(g.nrows(), lv.tyres.len());
         for (i, c) in lv.tyres.iter().enumerate() {
             assert_eq!(g.row(i).iter().copied().collect::<Vec<_>>(), c.coupling);
         }
-        let _ = std::fs::remove_dir_all(&dir);
     }
 }
 
@@ -125,16 +119,4 @@ fn matlab_script_parses_back_exact() {
                 .any(|(n, v)| n == "name" && v == &format!("'{}';", lv.name))
         );
     }
-}
-
-#[test]
-fn matlab_file_written() {
-    let lv = &vehicles()[2];
-    let dir = tmpdir("m");
-    let p = export::write_matlab(lv, &dir).unwrap();
-    assert_eq!(
-        std::fs::read_to_string(&p).unwrap(),
-        export::matlab_script(lv)
-    );
-    let _ = std::fs::remove_dir_all(&dir);
 }

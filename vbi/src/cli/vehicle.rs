@@ -107,7 +107,7 @@ pub(crate) fn run(cmd: VehicleCommand) -> Result<(), CliError> {
             let lv = load_linear_vehicle(&vehicle, static_loads)?;
             if json {
                 serde_json::to_writer_pretty(&mut out, &lv.to_json_value())
-                    .map_err(std::io::Error::other)?;
+                    .map_err(std::io::Error::from)?;
                 writeln!(out)?;
             } else {
                 print_matrices(&mut out, &lv)?;
@@ -168,30 +168,48 @@ pub(crate) fn run(cmd: VehicleCommand) -> Result<(), CliError> {
     Ok(())
 }
 
-/// Write `lv` into `dir` in `format`; the paths written.
+/// Write `lv` into `dir` in `format`; the paths written. Every file is staged beside its
+/// target first and renamed over it only when all are written, so a failure (a full disk, a
+/// FIFO or device in the way) leaves the directory as it was, never a mix of old and new.
 fn export_vehicle(
     lv: &LinearVehicle,
     format: ExportFormat,
     dir: &std::path::Path,
 ) -> Result<Vec<std::path::PathBuf>, CliError> {
+    use vbi_solver::files::{AtomicFile, FileError};
     lv.validate().map_err(|source| CliError::Numerical {
         name: lv.name.clone(),
         source,
     })?;
-    let io =
-        |e: std::io::Error| CliError::Input(format!("option `--out` `{}`: {e}", dir.display()));
-    match format {
-        ExportFormat::Npy => kane_core::export::write_npy(lv, dir).map_err(io),
-        ExportFormat::Matlab => Ok(vec![kane_core::export::write_matlab(lv, dir).map_err(io)?]),
+    let write_err = |path: &std::path::Path, source| FileError::Write {
+        path: path.to_path_buf(),
+        source,
+    };
+    let files: Vec<(String, Vec<u8>)> = match format {
+        ExportFormat::Npy => kane_core::export::npy_files(lv).map_err(|e| write_err(dir, e))?,
+        ExportFormat::Matlab => vec![(
+            "vehicle.m".into(),
+            kane_core::export::matlab_script(lv).into_bytes(),
+        )],
         ExportFormat::Json => {
-            std::fs::create_dir_all(dir).map_err(io)?;
-            let p = dir.join("vehicle.json");
-            let text =
-                serde_json::to_string_pretty(&lv.to_json_value()).map_err(std::io::Error::other)?;
-            std::fs::write(&p, text + "\n").map_err(io)?;
-            Ok(vec![p])
+            let text = serde_json::to_string_pretty(&lv.to_json_value())
+                .map_err(|e| write_err(dir, std::io::Error::other(e)))?;
+            vec![("vehicle.json".into(), (text + "\n").into_bytes())]
         }
+    };
+    std::fs::create_dir_all(dir).map_err(|e| write_err(dir, e))?;
+    let mut staged = Vec::new();
+    for (name, bytes) in &files {
+        let mut f = AtomicFile::create(&dir.join(name))?;
+        f.write_all(bytes).map_err(|e| f.error(e))?;
+        staged.push(f);
     }
+    let mut paths = Vec::new();
+    for f in staged {
+        paths.push(f.path().to_path_buf());
+        f.commit()?;
+    }
+    Ok(paths)
 }
 
 fn print_matrices(out: &mut impl Write, lv: &LinearVehicle) -> std::io::Result<()> {
