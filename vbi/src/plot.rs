@@ -16,7 +16,10 @@ pub enum PlotError {
         /// The file that was to be written.
         path: PathBuf,
     },
-    /// Drawing or writing the file failed.
+    /// The file could not be written (a full disk, a device or FIFO in the way).
+    #[error(transparent)]
+    File(#[from] vbi_solver::files::FileError),
+    /// Drawing or encoding the figure failed.
     #[error("cannot draw `{}`", path.display())]
     Draw {
         /// The file.
@@ -287,24 +290,46 @@ pub fn save(
     }
     let rows = panels.len().div_ceil(cols.max(1)) as u32;
     let size = (panel_px.0 * cols.max(1) as u32, panel_px.1 * rows);
+    let failed = |path: &Path| {
+        let path = path.to_path_buf();
+        move |e: Box<dyn std::error::Error + Send + Sync>| PlotError::Draw { path, source: e }
+    };
+    // Both are drawn in memory and written through `files::write_atomic`: the backends'
+    // own writers would follow a link to a device, block on a FIFO, or leave half a file.
+    let mut rgb = vec![0u8; size.0 as usize * size.1 as usize * 3];
     draw(
-        BitMapBackend::new(&png, size).into_drawing_area(),
+        BitMapBackend::with_buffer(&mut rgb, size).into_drawing_area(),
         panels,
         cols,
     )
-    .map_err(|e| PlotError::Draw {
-        path: png.clone(),
-        source: Box::new(e),
-    })?;
+    .map_err(|e| failed(&png)(Box::new(e)))?;
+    let mut png_bytes = Vec::new();
+    image::ImageEncoder::write_image(
+        image::codecs::png::PngEncoder::new(&mut png_bytes),
+        &rgb,
+        size.0,
+        size.1,
+        image::ColorType::Rgb8,
+    )
+    .map_err(|e| failed(&png)(Box::new(e)))?;
+    let mut svg_text = String::new();
     draw(
-        SVGBackend::new(&svg, size).into_drawing_area(),
+        SVGBackend::with_string(&mut svg_text, size).into_drawing_area(),
         panels,
         cols,
     )
-    .map_err(|e| PlotError::Draw {
-        path: svg.clone(),
-        source: Box::new(e),
-    })?;
+    .map_err(|e| failed(&svg)(Box::new(e)))?;
+    // Both staged before either replaces its target: a refused SVG leaves the old PNG too.
+    use std::io::Write;
+    let mut staged = Vec::new();
+    for (path, bytes) in [(&png, &png_bytes[..]), (&svg, svg_text.as_bytes())] {
+        let mut f = vbi_solver::files::AtomicFile::create(path)?;
+        f.write_all(bytes).map_err(|e| f.error(e))?;
+        staged.push(f);
+    }
+    for f in staged {
+        f.commit()?;
+    }
     Ok(())
 }
 
@@ -327,13 +352,47 @@ mod tests {
         let stem = dir.join("missing-dir").join("fig");
         let e = save(&stem, &[panel()], 1, (200, 150)).unwrap_err();
         match &e {
-            PlotError::Draw { path, .. } => assert_eq!(path, &stem.with_extension("png")),
-            other => panic!("expected Draw, got {other:?}"),
+            PlotError::File(f) => {
+                assert!(
+                    f.to_string()
+                        .contains(&*stem.with_extension("png").to_string_lossy())
+                )
+            }
+            other => panic!("expected File, got {other:?}"),
         }
         assert!(std::error::Error::source(&e).is_some());
         assert!(matches!(
             save(&stem, &[], 1, (200, 150)),
             Err(PlotError::NoPanels { .. })
         ));
+    }
+
+    #[test]
+    fn save_writes_both_files_whole_and_refuses_a_device_in_the_way() {
+        let dir = std::env::temp_dir().join(format!("vbi-plot-save-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        let stem = dir.join("fig");
+        save(&stem, &[panel(), panel()], 2, (200, 150)).unwrap();
+        // The PNG decodes to the size asked for: two panels of 200 x 150 side by side.
+        let png = image::open(stem.with_extension("png")).unwrap();
+        assert_eq!((png.width(), png.height()), (400, 150));
+        let svg = std::fs::read_to_string(stem.with_extension("svg")).unwrap();
+        assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
+        // A link to a device where the SVG goes: refused, the device left as it is.
+        let svg_path = stem.with_extension("svg");
+        std::fs::remove_file(&svg_path).unwrap();
+        std::os::unix::fs::symlink("/dev/null", &svg_path).unwrap();
+        let before = std::fs::read(stem.with_extension("png")).unwrap();
+        let e = save(&stem, &[panel()], 1, (200, 150)).unwrap_err();
+        assert!(e.to_string().contains("character device"), "{e}");
+        // Nothing replaced: the figure is never half old, half new.
+        assert_eq!(std::fs::read(stem.with_extension("png")).unwrap(), before);
+        let names: Vec<String> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        assert!(names.iter().all(|n| !n.ends_with(".tmp")), "{names:?}");
+        let _ = std::fs::remove_dir_all(&dir);
     }
 }

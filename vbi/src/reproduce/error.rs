@@ -25,6 +25,9 @@ pub enum ReproduceError {
         #[source]
         source: std::io::Error,
     },
+    /// A file of the output could not be written (a full disk, a device or FIFO in the way).
+    #[error(transparent)]
+    File(#[from] vbi_solver::files::FileError),
     /// The study of a data set is invalid (a bug in [`super::data_study`]).
     #[error("data set `{name}`: invalid study")]
     Study {
@@ -95,6 +98,7 @@ impl ReproduceError {
                     SweepError::Study(_) | SweepError::Vehicle { .. } | SweepError::Format { .. }
                 )
             }
+            ReproduceError::File(e) => e.is_input(),
             ReproduceError::Write { .. } | ReproduceError::Plot { .. } => false,
         }
     }

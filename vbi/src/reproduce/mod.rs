@@ -19,6 +19,7 @@ pub mod studies;
 mod summary;
 pub mod table3_set;
 
+use std::io::Write;
 use std::path::Path;
 use std::time::Instant;
 
@@ -74,12 +75,8 @@ pub fn reproduce(
 ) -> Result<(), ReproduceError> {
     let t0 = Instant::now();
     let targets = targets(what)?;
-    let write = |path: &Path, text: &str| {
-        std::fs::write(path, text).map_err(|source| ReproduceError::Write {
-            path: path.to_path_buf(),
-            source,
-        })
-    };
+    // Whole files replaced atomically: a link is written through, a device or FIFO refused.
+    let write = |path: &Path, text: &str| vbi_solver::files::write_atomic(path, text.as_bytes());
     let dir = out.join("data");
     std::fs::create_dir_all(&dir).map_err(|source| ReproduceError::Write {
         path: dir.clone(),
@@ -104,7 +101,8 @@ pub fn reproduce(
                 name: n.to_string(),
                 source: Box::new(source),
             })?;
-            eprintln!("{n}: {} cases", cases.len());
+            // Ignoring errors: `eprintln!` panics on a closed stderr.
+            let _ = writeln!(std::io::stderr(), "{n}: {} cases", cases.len());
         }
         let r = sweep_with_progress(
             &st,
@@ -146,7 +144,11 @@ pub fn reproduce(
     let readme = out.join("README.md");
     write(&readme, &md)?;
     if progress {
-        eprintln!("{}: done in {total:.1} s", readme.display());
+        let _ = writeln!(
+            std::io::stderr(),
+            "{}: done in {total:.1} s",
+            readme.display()
+        );
     }
     Ok(())
 }

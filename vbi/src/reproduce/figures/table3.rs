@@ -97,6 +97,6 @@ pub(crate) fn table3(data: &Data, out: &Path) -> Result<String, ReproduceError> 
         );
     }
     let path = out.join("table3.csv");
-    std::fs::write(&path, csv).map_err(|source| ReproduceError::Write { path, source })?;
+    vbi_solver::files::write_atomic(&path, csv.as_bytes())?;
     Ok(md)
 }
