@@ -9,23 +9,47 @@ use std::time::{Duration, Instant};
 use clap::Subcommand;
 
 use super::CliError;
+use super::args::whole_in;
+
+/// Most repetitions of a timing: a median of 1,000 runs is as good as it gets, and more only
+/// makes a typo (`--repeat 1000000`) run for hours.
+pub(crate) const MAX_REPEAT: usize = 1000;
+
+/// `--max-trailers`: the B-train (a tractor and its trailers) within the unit limit.
+fn trailers(s: &str) -> Result<usize, String> {
+    let max = kane_core::validate::MAX_UNITS - 1;
+    whole_in(
+        s,
+        1,
+        max,
+        &format!(
+            "a vehicle has at most {} units, the tractor one of them",
+            max + 1
+        ),
+    )
+}
+
+/// `--repeat`, at most [`MAX_REPEAT`].
+fn repeat(s: &str) -> Result<usize, String> {
+    whole_in(s, 1, MAX_REPEAT, "more repetitions do not sharpen a median")
+}
 
 #[derive(Debug, Subcommand)]
 pub(crate) enum BenchCommand {
     /// Derive + linearize the B-double and tractor + N-trailer B-trains (N = 1..=max).
     Derive {
-        /// Largest number of trailers.
-        #[arg(long, default_value_t = 16)]
+        /// Largest number of trailers (the B-train must stay within the vehicle unit limit).
+        #[arg(long, value_name = "N", default_value_t = 16, allow_negative_numbers = true, value_parser = trailers)]
         max_trailers: usize,
-        /// Repetitions per vehicle (the median is reported).
-        #[arg(long, default_value_t = 5)]
+        /// Repetitions per vehicle (the median is reported), 1 to 1000.
+        #[arg(long, value_name = "N", default_value_t = 5, allow_negative_numbers = true, value_parser = repeat)]
         repeat: usize,
     },
     /// Whole crossings at dt 1 ms: SA5 over one 28 m span at 80 km/h (target 2 ms) and the
     /// B-double over 15 spans at 100 km/h (target 20 ms), with the AVX2 and portable builds.
     Crossing {
-        /// Repetitions per case (median and fastest are reported).
-        #[arg(long, default_value_t = 30)]
+        /// Repetitions per case (median and fastest are reported), 1 to 1000.
+        #[arg(long, value_name = "N", default_value_t = 30, allow_negative_numbers = true, value_parser = repeat)]
         repeat: usize,
     },
 }
@@ -127,6 +151,13 @@ pub(crate) fn run(cmd: BenchCommand) -> Result<(), CliError> {
             let mut cases = vec![("b-double".to_string(), vehicles::lookup("b-double")?)];
             for n in 1..=max_trailers {
                 cases.push((format!("b-train N={n}"), vehicles::btrain(n)));
+            }
+            // The parser bounds the trailers by the unit limit; the check says it before an
+            // hour of derivations rather than after, should a B-train grow more units.
+            if let Some((_, v)) = cases.last() {
+                v.check().map_err(|e| {
+                    CliError::Input(format!("option `--max-trailers` {max_trailers}: {e}"))
+                })?;
             }
             let mut points = Vec::new();
             for (name, v) in &cases {

@@ -15,12 +15,25 @@ pub struct ReproduceArgs {
     /// Output directory (data are kept there and resumed).
     #[arg(long, value_name = "DIR", default_value = "results")]
     out: PathBuf,
-    /// Worker threads (default: all cores).
-    #[arg(long, value_name = "N")]
+    /// Worker threads (default: all cores), 1 to 1024.
+    #[arg(long, value_name = "N", allow_negative_numbers = true, value_parser = threads)]
     threads: Option<usize>,
     /// No progress display.
     #[arg(long)]
     quiet: bool,
+}
+
+/// Most worker threads: a typo beyond any machine this runs on, each thread with its stack.
+pub(crate) const MAX_THREADS: usize = 1024;
+
+/// `--threads`: 0 is refused (the thread pool would read it as "all cores").
+fn threads(s: &str) -> Result<usize, String> {
+    super::args::whole_in(
+        s,
+        1,
+        MAX_THREADS,
+        "leave it out for all cores; 0 is not a number of threads",
+    )
 }
 
 /// `vbi reproduce`.
