@@ -1,6 +1,6 @@
 //! Proptest-based fuzzing of the three text loaders: the RON vehicle loader (parse, derive,
 //! linearize), the scenario loader (parse, validate, viaduct, profile) and the profile CSV
-//! reader. Valid seeds are mutated (byte flips, truncation, token insertion and swaps, numbers
+//! reader, and of the `vbi run` arguments (parser and option handling, in-process). Valid seeds are mutated (byte flips, truncation, token insertion and swaps, numbers
 //! replaced by NaN, infinities, huge, negative and tiny values); every input must give `Ok` or
 //! an error message, never a panic, and within a time bound.
 //!
@@ -272,4 +272,153 @@ fn fuzz_profile_csv() {
         }
         4
     });
+}
+
+/// The options of `vbi run` that take a value, each with the scenario field its errors may
+/// name instead.
+const RUN_OPTIONS: &[(&str, &str)] = &[
+    ("--vehicle", "vehicle"),
+    ("--spans", "spans"),
+    ("--span-length-m", "span_length_m"),
+    ("--speed-kmh", "speed_kmh"),
+    ("--hog-mm", "hog_mm"),
+    ("--roughness", "roughness"),
+    ("--seed", "seed"),
+    ("--damping-ratio", "damping_ratio"),
+    ("--modes", "modes"),
+    ("--dt", "dt_s"),
+    ("--static-loads", "static_loads"),
+    ("--static", "static_method"),
+    ("--scenario", "scenario"),
+];
+
+/// Odd values: huge, negative, NaN, empty, fractional, words, and a few valid ones.
+const ARG_VALUES: &[&str] = &[
+    "1",
+    "3",
+    "28",
+    "80",
+    "0",
+    "-1",
+    "-0",
+    "1.6",
+    "2.0",
+    "1e3",
+    "1e308",
+    "-1e308",
+    "1e-308",
+    "NaN",
+    "inf",
+    "-inf",
+    "",
+    " ",
+    "99999999999999999999",
+    "18446744073709551616",
+    "0x10",
+    "B",
+    "none",
+    "Z",
+    "given",
+    "Equilibrium",
+    "modal",
+    "exact",
+    "quarter-car",
+    "sa5",
+    "no-such-truck",
+    "/no/such/file.ron",
+    "--json",
+    "-",
+    "é",
+];
+
+#[test]
+fn fuzz_run_arguments() {
+    use clap::Parser;
+    // An argument vector of options and values (or a flag alone), in any order and number.
+    // Numbers every numeric option parses, so that most vectors reach the option handling.
+    const NUMERIC: &[&str] = &[
+        "1", "3", "28", "80", "0", "1.6", "NaN", "inf", "1e308", "-1e308",
+    ];
+    let arg = prop_oneof![
+        (0..RUN_OPTIONS.len(), 0..NUMERIC.len())
+            .prop_map(|(o, v)| vec![RUN_OPTIONS[o].0.to_string(), NUMERIC[v].to_string()]),
+        (0..RUN_OPTIONS.len(), 0..NUMERIC.len())
+            .prop_map(|(o, v)| vec![RUN_OPTIONS[o].0.to_string(), NUMERIC[v].to_string()]),
+        (0..RUN_OPTIONS.len(), 0..ARG_VALUES.len())
+            .prop_map(|(o, v)| vec![RUN_OPTIONS[o].0.to_string(), ARG_VALUES[v].to_string()]),
+        (0..RUN_OPTIONS.len(), 0..ARG_VALUES.len())
+            .prop_map(|(o, v)| vec![format!("{}={}", RUN_OPTIONS[o].0, ARG_VALUES[v])]),
+        Just(vec!["--json".to_string()]),
+        (0..RUN_OPTIONS.len()).prop_map(|o| vec![RUN_OPTIONS[o].0.to_string()]),
+    ];
+    let mut runner = TestRunner::new(Config {
+        cases: cases() * 8,
+        failure_persistence: None,
+        ..Config::default()
+    });
+    let (parsed, accepted) = (std::cell::Cell::new(0), std::cell::Cell::new(0));
+    let result = runner.run(&proptest::collection::vec(arg, 0..4), |argv| {
+        let argv: Vec<String> = argv.into_iter().flatten().collect();
+        // What an error may name: an option or field the vector uses, or a value it gives
+        // (quoted, as `1` or '1').
+        let values: Vec<&str> = argv
+            .iter()
+            .map(|a| a.split_once('=').map_or(a.as_str(), |(_, v)| v))
+            .filter(|v| !v.is_empty())
+            .collect();
+        let named = |text: &str| {
+            RUN_OPTIONS
+                .iter()
+                .filter(|(o, _)| argv.iter().any(|a| a.starts_with(o)))
+                .any(|(o, f)| text.contains(o) || text.contains(&format!("`{f}`")))
+                || values
+                    .iter()
+                    .any(|v| text.contains(&format!("`{v}`")) || text.contains(&format!("'{v}'")))
+                // The parser quotes the part of a token it stopped at (`'-1'` of `-1e308`).
+                || text
+                    .split('\'')
+                    .skip(1)
+                    .step_by(2)
+                    .any(|q| !q.is_empty() && argv.iter().any(|a| a.contains(q)))
+        };
+        let full = std::iter::once("vbi".to_string())
+            .chain(std::iter::once("run".to_string()))
+            .chain(argv.iter().cloned());
+        match vbi::cli::Cli::try_parse_from(full) {
+            Err(e) => {
+                let text = e.to_string();
+                prop_assert!(named(&text), "{argv:?}: parser error names nothing: {text}");
+            }
+            Ok(cli) => {
+                parsed.set(parsed.get() + 1);
+                match cli.run_scenario().expect("a run command") {
+                    Ok(_) => accepted.set(accepted.get() + 1),
+                    Err(e) => {
+                        let mut text = e.to_string();
+                        let mut source = std::error::Error::source(&e);
+                        while let Some(s) = source {
+                            text.push_str(&format!("\n{s}"));
+                            source = s.source();
+                        }
+                        prop_assert!(named(&text), "{argv:?}: error names nothing: {text}");
+                        prop_assert!(
+                            e.exit_code() == 2,
+                            "{argv:?}: exit {}: {text}",
+                            e.exit_code()
+                        );
+                    }
+                }
+            }
+        }
+        Ok(())
+    });
+    eprintln!(
+        "fuzz run arguments: {} cases, {} parsed, {} accepted",
+        cases() * 8,
+        parsed.get(),
+        accepted.get()
+    );
+    if let Err(e) = result {
+        panic!("fuzz run arguments: {e}");
+    }
 }
