@@ -11,8 +11,30 @@ use std::process::ExitCode;
 
 use clap::Parser;
 
+/// The end of a command line that the parser answered itself: help and version on stdout
+/// (exit 0, or 1 if stdout cannot be written, unlike clap's own exit, which ignores that),
+/// usage errors on stderr (exit 2).
+fn parser_exit(e: &clap::Error) -> ExitCode {
+    match e.print().and_then(|()| std::io::stdout().flush()) {
+        Ok(()) => ExitCode::from(e.exit_code() as u8),
+        Err(w) if e.use_stderr() || w.kind() == std::io::ErrorKind::BrokenPipe => {
+            ExitCode::from(e.exit_code() as u8)
+        }
+        Err(w) => {
+            let _ = writeln!(
+                std::io::stderr(),
+                "error: cannot write to stdout\n  caused by: {w}"
+            );
+            ExitCode::from(1)
+        }
+    }
+}
+
 fn main() -> ExitCode {
-    let cli = vbi::cli::Cli::parse();
+    let cli = match vbi::cli::Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => return parser_exit(&e),
+    };
     match vbi::cli::run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         // The reader of stdout is gone (`vbi run | head -1`): stop quietly, as Unix tools do.

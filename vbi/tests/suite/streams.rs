@@ -139,6 +139,37 @@ fn a_full_stdout_exits_1_naming_stdout() {
 }
 
 #[test]
+fn help_to_a_full_stdout_exits_1_and_to_a_closed_pipe_0() {
+    let Ok(full) = std::fs::OpenOptions::new().write(true).open("/dev/full") else {
+        return;
+    };
+    for args in [&["--help"][..], &["run", "--help"], &["--version"]] {
+        let out = vbi()
+            .args(args)
+            .stdout(full.try_clone().unwrap())
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{args:?}: {err}");
+        assert!(err.contains("cannot write to stdout"), "{args:?}: {err}");
+        let mut child = vbi()
+            .args(args)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        drop(child.stdout.take());
+        let out = wait_or_kill(child, HANG).expect("ends");
+        assert_eq!(out.status.code(), Some(0), "{args:?}");
+        assert!(
+            out.stderr.is_empty(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+}
+
+#[test]
 fn a_closed_pipe_on_stderr_does_not_panic() {
     // An error message to a stderr whose reader is gone: the exit code still tells.
     let mut child = vbi()
