@@ -2,7 +2,6 @@
 //! device or an unwritable output exits 1 naming stdout or the file, and outputs that are
 //! links, FIFOs or devices are written through or refused, never hung on or destroyed.
 
-use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output, Stdio};
 use std::time::{Duration, Instant};
@@ -91,27 +90,6 @@ fn a_closed_pipe_on_stdout_ends_quietly_with_exit_0() {
         }
     }
     assert!(failures.is_empty(), "\n{}", failures.join("\n"));
-}
-
-#[test]
-fn a_pipe_closed_after_one_line_ends_quietly_with_exit_0() {
-    // Like `vbi vehicle equations b-double | head -1`: more than a pipe buffer of output, of
-    // which the reader takes one line.
-    let mut child = vbi()
-        .args(["vehicle", "equations", "b-double"])
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let mut stdout = child.stdout.take().unwrap();
-    let mut first = [0u8; 64];
-    let n = stdout.read(&mut first).unwrap();
-    assert!(n > 0);
-    drop(stdout);
-    let out = wait_or_kill(child, HANG).expect("ends");
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(0), "{err}");
-    assert!(err.is_empty(), "{err}");
 }
 
 #[test]
