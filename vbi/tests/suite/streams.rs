@@ -260,6 +260,30 @@ fn export_refuses_a_link_to_a_device_and_leaves_the_device_alone() {
             .file_type()
             .is_char_device()
     );
+    // The device itself as the output directory, and as the reproduction's directory.
+    for args in [
+        &[
+            "vehicle",
+            "export",
+            "sa5",
+            "--format",
+            "npy",
+            "--out",
+            "/dev/null",
+        ][..],
+        &["reproduce", "table3", "--quiet", "--out", "/dev/null"],
+    ] {
+        let out = vbi().args(args).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{args:?}: {err}");
+        assert!(err.contains("/dev/null"), "{args:?}: {err}");
+        assert!(
+            std::fs::metadata(null)
+                .unwrap()
+                .file_type()
+                .is_char_device()
+        );
+    }
     let _ = std::fs::remove_dir_all(&tmp);
 }
 
