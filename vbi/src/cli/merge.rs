@@ -26,7 +26,7 @@ pub(crate) fn run(args: MergeArgs) -> Result<(), CliError> {
     let r = vbi_solver::study::sweep::merge_with(&args.inputs, &args.out, args.allow_incomplete)?;
     let file = args.out.display();
     if !r.missing.is_empty() {
-        eprintln!(
+        note!(
             "warning: {file} is incomplete: {} of {} cases missing or failed ({}; \
              --allow-incomplete)",
             r.missing.len(),
@@ -34,6 +34,6 @@ pub(crate) fn run(args: MergeArgs) -> Result<(), CliError> {
             vbi_solver::study::sweep::list_cases(&r.missing)
         );
     }
-    eprintln!("{file}: {} of {} cases", r.cases, r.total);
+    note!("{file}: {} of {} cases", r.cases, r.total);
     Ok(())
 }

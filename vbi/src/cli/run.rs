@@ -1,20 +1,20 @@
 //! `vbi run`: drive a vehicle over a viaduct and print the DAF of every span and the VAF.
 
+use std::io::Write;
 use std::path::PathBuf;
 
 use clap::Args;
 use kane_core::StaticLoads;
 
-use super::CliError;
-use std::io::Write;
-use vbi_solver::bridge::profile::{IsoClass, parse_surface};
-use vbi_solver::crossing::response::StaticMethod;
-
 use kane_core::digits::Sig;
+use vbi_solver::bridge::profile::{IsoClass, parse_surface};
 use vbi_solver::crossing::history::{HistoryCsv, Layout, Observer, Sample};
+use vbi_solver::crossing::response::StaticMethod;
 use vbi_solver::crossing::scenario::{RunError, Scenario, ScenarioRun};
 use vbi_solver::files::AtomicFile;
 
+use super::CliError;
+use super::args::whole;
 use crate::progress::CrossingProgress;
 
 /// Arguments of `vbi run`. Without options: the embedded default scenario (B-double, 15 spans
@@ -28,7 +28,7 @@ pub struct RunArgs {
     #[arg(long, value_name = "NAME|FILE.ron")]
     vehicle: Option<String>,
     /// Number of equal spans.
-    #[arg(long)]
+    #[arg(long, value_name = "N", allow_negative_numbers = true, value_parser = whole::<usize>)]
     spans: Option<usize>,
     /// Span length, m.
     #[arg(long, value_name = "L", allow_negative_numbers = true)]
@@ -42,14 +42,14 @@ pub struct RunArgs {
     /// Road roughness: `none` or an ISO 8608 class A..H.
     #[arg(long, value_name = "none|A..H")]
     roughness: Option<Surface>,
-    /// Seed of the roughness realizations.
-    #[arg(long, value_name = "S")]
+    /// Seed of the roughness realizations (needs a rough road).
+    #[arg(long, value_name = "S", allow_negative_numbers = true, value_parser = whole::<u64>)]
     seed: Option<u64>,
     /// Bridge damping ratio (every mode).
     #[arg(long, value_name = "Z", allow_negative_numbers = true)]
     damping_ratio: Option<f64>,
     /// Modes per span.
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", allow_negative_numbers = true, value_parser = whole::<usize>)]
     modes: Option<usize>,
     /// Time step, s (default: min(1/20 of the period of the governing frequency, 1 ms)).
     #[arg(long, value_name = "S", allow_negative_numbers = true)]
@@ -82,8 +82,10 @@ impl std::str::FromStr for Surface {
 }
 
 impl RunArgs {
-    /// The scenario: file (or embedded default) with the options applied on top.
-    fn scenario(&self) -> Result<Scenario, CliError> {
+    /// The scenario: file (or embedded default) with the options applied on top, validated.
+    /// An option that the scenario would ignore, or that would silently drop a field the
+    /// scenario sets, is refused with both named: what runs is what the user wrote.
+    pub fn scenario(&self) -> Result<Scenario, CliError> {
         let mut s = match &self.scenario {
             Some(p) => {
                 let text = vbi_solver::files::read_text(
@@ -95,16 +97,15 @@ impl RunArgs {
             }
             None => Scenario::default(),
         };
+        self.refuse_conflicts(&s)?;
         if let Some(v) = &self.vehicle {
             s.vehicle = v.clone();
         }
         if let Some(n) = self.spans {
             s.spans = n;
-            s.span_lengths_m = None;
         }
         if let Some(l) = self.span_length_m {
             s.span_length_m = l;
-            s.span_lengths_m = None;
         }
         if let Some(v) = self.speed_kmh {
             s.speed_kmh = v;
@@ -116,11 +117,17 @@ impl RunArgs {
             s.roughness = r;
         }
         if let Some(v) = self.seed {
+            if s.roughness.is_none() {
+                return Err(CliError::Input(
+                    "option `--seed` has no effect on a smooth road: give `--roughness A..H` \
+                     or a scenario with `roughness`"
+                        .into(),
+                ));
+            }
             s.seed = v;
         }
         if let Some(z) = self.damping_ratio {
             s.damping_ratio = z;
-            s.damping = None;
         }
         if let Some(n) = self.modes {
             s.modes = n;
@@ -136,6 +143,55 @@ impl RunArgs {
         }
         s.validate()?;
         Ok(s)
+    }
+
+    /// Options that a field of the scenario file would override, or that would have to drop
+    /// it: the scenario's span list against `--spans`/`--span-length-m`, its damping model
+    /// against `--damping-ratio`, its hog table against `--hog-mm`.
+    fn refuse_conflicts(&self, s: &Scenario) -> Result<(), CliError> {
+        let conflict = |option: &str, value: String, field: &str, set: String| {
+            CliError::Input(format!(
+                "option `--{option}` {value} conflicts with the scenario's `{field}` {set}: \
+                 one would silently override the other, so give only one"
+            ))
+        };
+        if let Some(list) = &s.span_lengths_m {
+            let set = format!(
+                "[{}]",
+                list.iter()
+                    .map(|l| Sig(*l).to_string())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            );
+            if let Some(n) = self.spans {
+                return Err(conflict("spans", n.to_string(), "span_lengths_m", set));
+            }
+            if let Some(l) = self.span_length_m {
+                return Err(conflict(
+                    "span-length-m",
+                    Sig(l).to_string(),
+                    "span_lengths_m",
+                    set,
+                ));
+            }
+        }
+        if let (Some(z), Some(d)) = (self.damping_ratio, &s.damping) {
+            return Err(conflict(
+                "damping-ratio",
+                Sig(z).to_string(),
+                "damping",
+                format!("{d:?}"),
+            ));
+        }
+        if let (Some(h), Some(p)) = (self.hog_mm, &s.hog_csv) {
+            return Err(conflict(
+                "hog-mm",
+                Sig(h).to_string(),
+                "hog_csv",
+                format!("`{}`", p.display()),
+            ));
+        }
+        Ok(())
     }
 }
 
@@ -212,7 +268,7 @@ pub(crate) fn run(args: RunArgs) -> Result<(), CliError> {
         csv.into_inner().commit()?;
     }
     for w in &warnings {
-        eprintln!("warning: {w}");
+        note!("warning: {w}");
     }
     let mut out = std::io::stdout().lock();
     if args.json {
@@ -236,7 +292,11 @@ pub(crate) fn run(args: RunArgs) -> Result<(), CliError> {
             s.vehicle,
             s.lengths().len(),
             s.speed_kmh,
-            s.hog_mm.map_or("L/400".to_string(), |h| format!("{h} mm")),
+            match (&s.hog_csv, s.hog_mm) {
+                (Some(p), _) => format!("table `{}`", p.display()),
+                (None, Some(h)) => format!("{} mm", Sig(h)),
+                (None, None) => "L/400".to_string(),
+            },
             s.roughness
                 .map_or("none".to_string(), |c| format!("{c:?} (seed {})", s.seed)),
             s.damping

@@ -209,19 +209,19 @@ pub(crate) fn run(args: SweepArgs) -> Result<(), CliError> {
     let r = sweep_with_progress(&st, &opts, &resolve_vehicle, &mut progress)?;
     let file = args.out.display();
     if r.discarded_rows > 0 {
-        eprintln!(
+        note!(
             "warning: {file}: dropped {} rows of cases this study does not define (--discard-stale)",
             r.discarded_rows
         );
     }
     if r.rejected_rows > 0 {
-        eprintln!(
+        note!(
             "warning: {file}: {} rows were not valid (a corrupted value or a cut line) and their \
              cases were computed again",
             r.rejected_rows
         );
     }
-    eprintln!(
+    note!(
         "{file}: {} cases ({} resumed, {} computed{}) with {} crossings in {:.1} s{}",
         r.cases,
         r.resumed,

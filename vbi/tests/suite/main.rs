@@ -5,5 +5,6 @@
 
 mod cli_corpus;
 mod run_numerics;
+mod streams;
 mod sweep_trust;
 mod table3;

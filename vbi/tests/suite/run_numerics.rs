@@ -152,3 +152,26 @@ fn a_history_file_holds_every_step_and_replaces_an_old_one_whole() {
     assert_eq!(entries(&d), vec!["h.csv".to_string()]);
     let _ = std::fs::remove_dir_all(&d);
 }
+
+#[test]
+fn the_header_names_a_hog_table_rather_than_the_default_hog() {
+    // A hog from a table used to be reported as "hog L/400", the default it replaced.
+    let d = tmpdir("hog-table");
+    std::fs::write(d.join("hog.csv"), "x_m,elevation_m\n0,0\n14,0.01\n28,0\n").unwrap();
+    std::fs::write(
+        d.join("s.ron"),
+        "(vehicle: \"sa5\", spans: 1, hog_csv: Some(\"hog.csv\"))",
+    )
+    .unwrap();
+    let out = vbi(&["run", "--scenario", "s.ron"], &d);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let header = stdout.lines().next().unwrap();
+    assert!(header.contains("hog table `hog.csv`"), "{header}");
+    assert!(!header.contains("L/400"), "{header}");
+    let _ = std::fs::remove_dir_all(&d);
+}
