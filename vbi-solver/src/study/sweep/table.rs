@@ -10,26 +10,26 @@ use crate::crossing::response::SpanResult;
 use crate::study::Case;
 
 /// Columns of a sweep file.
-pub const HEADER: &str = "case,case_id,vehicle,static_loads,spans,span_length_m,mass_per_length_kg_m,flexural_rigidity_nm2,modes,damping_ratio,speed_kmh,hog_mm,hog_csv,roughness,realization,seed,profile_csv,approach_m,departure_m,dt_s,static_method,span,daf,daf_deflection,max_total_moment_nm,max_static_moment_nm,max_total_deflection_m,max_static_deflection_m,max_abs_acceleration_ms2,error,study_id,study_cases";
+pub const HEADER: &str = "case,case_id,vehicle,static_loads,spans,span_length_m,mass_per_length_kg_m,flexural_rigidity_nm2,modes,damping_ratio,speed_kmh,hog_mm,hog_csv,roughness,roughness_joints,realization,seed,profile_csv,approach_m,departure_m,dt_s,static_method,span,daf,daf_deflection,max_total_moment_nm,max_static_moment_nm,max_total_deflection_m,max_static_deflection_m,max_abs_acceleration_ms2,error,study_id,study_cases";
 
 /// Number of columns of [`HEADER`].
-pub const COLUMNS: usize = 32;
+pub const COLUMNS: usize = 33;
 /// Column of the case index.
 pub(super) const CASE: usize = 0;
 /// Column of the case identity.
 pub(super) const CASE_ID: usize = 1;
 /// Column of the time step.
-pub(super) const DT: usize = 19;
+pub(super) const DT: usize = 20;
 /// Column of the span index.
-pub(super) const SPAN: usize = 21;
+pub(super) const SPAN: usize = 22;
 /// The result columns.
-pub(super) const RESULTS: std::ops::Range<usize> = 22..29;
+pub(super) const RESULTS: std::ops::Range<usize> = 23..30;
 /// Column of the error of a failed case (empty when it ran).
-pub(super) const ERROR: usize = 29;
+pub(super) const ERROR: usize = 30;
 /// Column of the study identity.
-pub(super) const STUDY_ID: usize = 30;
+pub(super) const STUDY_ID: usize = 31;
 /// Column of the number of cases of the study.
-pub(super) const STUDY_CASES: usize = 31;
+pub(super) const STUDY_CASES: usize = 32;
 
 /// The study a row belongs to: its identity (a hash of every case identity in grid order) and
 /// its number of cases, so that `merge` can tell shards of one study and name missing cases.
@@ -82,6 +82,9 @@ pub(super) fn inputs(case: &Case, k: usize, dt: Option<f64>) -> Vec<String> {
         },
         path(&s.hog_csv),
         s.roughness.map_or("none".to_string(), |c| format!("{c:?}")),
+        // How the road meets the supports; empty on a smooth road, where it means nothing.
+        s.roughness
+            .map_or(String::new(), |_| format!("{:?}", s.roughness_joints)),
         case.realization.to_string(),
         (if s.roughness.is_some() { s.seed } else { 0 }).to_string(),
         path(&s.profile_csv),
