@@ -4,7 +4,8 @@
 //! system ([`mech`]), Kane's equations are formed with the hitch constraints eliminating the
 //! dependent coordinates ([`kane`]), linearized, and evaluated into the numeric
 //! [`numeric::LinearVehicle`] that bridge solvers consume. Every expression lives in a
-//! hash-consed arena ([`sym`]); [`typeset`] prints the symbolic matrices as LaTeX or Markdown.
+//! hash-consed arena ([`sym`]); [`typeset`] prints the symbolic matrices as LaTeX or Markdown,
+//! and [`source`] writes them as C, Python, MATLAB, Julia or Rust functions of the parameters.
 //! See `docs/concepts.md` for the method and the conventions.
 //!
 //! ```
@@ -43,6 +44,7 @@ pub mod model;
 pub mod numeric;
 pub mod parse;
 mod problem;
+pub mod source;
 pub mod sym;
 pub mod typeset;
 pub mod validate;
