@@ -371,7 +371,8 @@ pub(crate) fn body(m: &Model<'_>, f: &Function, syntax: &dyn Syntax) -> Body {
                     };
                     e = Some(match (e, c < 0.0) {
                         (None, false) => term,
-                        (None, true) => format!("-({term})"),
+                        (None, true) if term.contains(' ') => format!("-({term})"),
+                        (None, true) => format!("-{term}"),
                         (Some(acc), false) => format!("{acc} + {term}"),
                         (Some(acc), true) => format!("{acc} - {term}"),
                     });

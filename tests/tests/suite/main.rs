@@ -7,5 +7,6 @@ mod appendix_a;
 mod bad_vehicles;
 mod corpus;
 mod fuzz;
+mod generated_code;
 mod hand_derivations;
 mod random_vehicles;

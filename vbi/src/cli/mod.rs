@@ -3,6 +3,7 @@
 use clap::{Parser, Subcommand};
 
 mod bench;
+mod codegen;
 mod merge;
 mod reproduce;
 mod run;

@@ -71,6 +71,9 @@ pub(crate) enum VehicleCommand {
         #[arg(long, value_name = "given|equilibrium")]
         static_loads: Option<StaticLoads>,
     },
+    /// Print C, Python, MATLAB/Octave, Julia or Rust source of M, C, K, the tyre inputs and
+    /// the static forces as functions of the parameters.
+    Codegen(super::codegen::CodegenArgs),
     /// Check a vehicle description and report problems (exit 2 on any).
     Check {
         /// A built-in name or a `.ron` file.
@@ -150,6 +153,7 @@ pub(crate) fn run(cmd: VehicleCommand) -> Result<(), CliError> {
                 writeln!(out, "{}", p.display())?;
             }
         }
+        VehicleCommand::Codegen(args) => super::codegen::run(args)?,
         VehicleCommand::Check { vehicle } => {
             let v = load_vehicle(&vehicle)?;
             let lv = load_linear_vehicle(&vehicle, None)?;
