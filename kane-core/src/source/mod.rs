@@ -205,7 +205,7 @@ impl<'a> Model<'a> {
             let g = *outs.last().expect("gravity is the last output");
             functions.push(Function {
                 name: "given_loads",
-                doc: "the description's static wheel loads (tyre), N: axle load in kg times gravity",
+                doc: "given static wheel loads per tyre, N: the description's axle loads (kg) times gravity",
                 rows: t,
                 cols: 1,
                 vector: true,

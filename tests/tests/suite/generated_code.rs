@@ -288,16 +288,16 @@ fn python_matches_the_run_time_matrices() {
     let dir = dir("python");
     write_sources(&cases, Language::Python, &dir);
     let mut main = String::from(
-        "import sys\nsys.path.insert(0, sys.argv[1])\n\ndef show(v, f, x):\n    flat = []\n    for r in x:\n        flat.extend(r if isinstance(r, (list, tuple)) or hasattr(r, '__len__') else [r])\n    print(v, f, ' '.join(repr(float(e)) for e in flat))\n\n",
+        "import sys\nsys.path.insert(0, sys.argv[1])\n\ndef emit_values(v, f, x):\n    flat = []\n    for r in x:\n        flat.extend(r if isinstance(r, (list, tuple)) or hasattr(r, '__len__') else [r])\n    print(v, f, ' '.join(repr(float(e)) for e in flat))\n\n",
     );
     for c in &cases {
         let pre = &c.prefix;
         main += &format!(
-            "import {pre}\nshow('{pre}', 'defaults', [{pre}.DEFAULTS[k] for k in {pre}.PARAMETERS])\nq = dict(zip({pre}.PARAMETERS, [{}]))\n",
+            "import {pre}\nemit_values('{pre}', 'defaults', [{pre}.DEFAULTS[k] for k in {pre}.PARAMETERS])\nq = dict(zip({pre}.PARAMETERS, [{}]))\n",
             c_array(&c.values)
         );
         for f in functions(c) {
-            main += &format!("show('{pre}', '{f}', {pre}.{f}(q))\n");
+            main += &format!("emit_values('{pre}', '{f}', {pre}.{f}(q))\n");
         }
     }
     std::fs::write(dir.join("main.py"), main).unwrap();
@@ -368,17 +368,17 @@ fn octave_matches_the_run_time_matrices() {
     let dir = dir("octave");
     write_sources(&cases, Language::Matlab, &dir);
     let mut main = String::from(
-        "function show(v, f, x)\n  printf('%s %s', v, f);\n  printf(' %.17g', reshape(x.', 1, []));\n  printf('\\n');\nend\n",
+        "function emit_values(v, f, x)\n  printf('%s %s', v, f);\n  printf(' %.17g', reshape(x.', 1, []));\n  printf('\\n');\nend\n",
     );
     main = format!("1;\n{main}addpath('{}');\n", dir.display());
     for c in &cases {
         let pre = &c.prefix;
         main += &format!(
-            "m = {pre}();\nshow('{pre}', 'defaults', m.defaults);\nq = [{}];\n",
+            "m = {pre}();\nemit_values('{pre}', 'defaults', m.defaults);\nq = [{}];\n",
             c_array(&c.values).replace(", ", "; ")
         );
         for f in functions(c) {
-            main += &format!("show('{pre}', '{f}', m.{f}(q));\n");
+            main += &format!("emit_values('{pre}', '{f}', m.{f}(q));\n");
         }
     }
     std::fs::write(dir.join("main.m"), main).unwrap();
@@ -398,7 +398,7 @@ fn julia_matches_the_run_time_matrices() {
     let dir = dir("julia");
     write_sources(&cases, Language::Julia, &dir);
     let mut main = String::from(
-        "show(v, f, x) = println(v, \" \", f, \" \", join(repr.(Float64.(vec(x isa AbstractMatrix ? permutedims(x) : x))), \" \"))\n",
+        "emit_values(v, f, x) = println(v, \" \", f, \" \", join(repr.(Float64.(vec(x isa AbstractMatrix ? permutedims(x) : x))), \" \"))\n",
     );
     for c in &cases {
         let pre = &c.prefix;
@@ -407,12 +407,12 @@ fn julia_matches_the_run_time_matrices() {
             .find_map(|l| l.strip_prefix("module ").map(str::to_string))
             .unwrap();
         main += &format!(
-            "include(\"{}\")\nshow(\"{pre}\", \"defaults\", [{module}.DEFAULTS[k] for k in {module}.PARAMETERS])\nq = Dict(zip({module}.PARAMETERS, [{}]))\n",
+            "include(\"{}\")\nemit_values(\"{pre}\", \"defaults\", [{module}.DEFAULTS[k] for k in {module}.PARAMETERS])\nq = Dict(zip({module}.PARAMETERS, [{}]))\n",
             dir.join(format!("{pre}.jl")).display(),
             c_array(&c.values)
         );
         for f in functions(c) {
-            main += &format!("show(\"{pre}\", \"{f}\", {module}.{f}(q))\n");
+            main += &format!("emit_values(\"{pre}\", \"{f}\", {module}.{f}(q))\n");
         }
     }
     std::fs::write(dir.join("main.jl"), main).unwrap();
