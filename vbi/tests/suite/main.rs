@@ -4,4 +4,5 @@
 //! instead of one per file saves a link per file on every build of the test command.
 
 mod cli_corpus;
+mod codegen;
 mod table3;
