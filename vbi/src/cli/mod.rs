@@ -13,6 +13,7 @@ macro_rules! note {
 }
 
 mod bench;
+mod codegen;
 mod merge;
 mod reproduce;
 mod run;

@@ -4,6 +4,7 @@
 //! instead of one per file saves a link per file on every build of the test command.
 
 mod cli_corpus;
+mod codegen;
 mod run_numerics;
 mod streams;
 mod sweep_trust;
