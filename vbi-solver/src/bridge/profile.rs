@@ -103,6 +103,22 @@ pub enum RoughnessJoints {
     Independent,
 }
 
+impl std::str::FromStr for RoughnessJoints {
+    type Err = ParseChoiceError;
+
+    /// `continuous` or `independent`, in any case (the RON words).
+    fn from_str(s: &str) -> Result<RoughnessJoints, ParseChoiceError> {
+        match s.trim().to_ascii_lowercase().as_str() {
+            "continuous" => Ok(RoughnessJoints::Continuous),
+            "independent" => Ok(RoughnessJoints::Independent),
+            _ => Err(ParseChoiceError {
+                given: s.to_string(),
+                expected: "`continuous` or `independent`",
+            }),
+        }
+    }
+}
+
 /// Parameters of the random roughness.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Roughness {

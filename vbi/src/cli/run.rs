@@ -7,7 +7,7 @@ use clap::Args;
 use kane_core::StaticLoads;
 
 use kane_core::digits::Sig;
-use vbi_solver::bridge::profile::{IsoClass, parse_surface};
+use vbi_solver::bridge::profile::{IsoClass, RoughnessJoints, parse_surface};
 use vbi_solver::crossing::history::{HistoryCsv, Layout, Observer, Sample};
 use vbi_solver::crossing::response::StaticMethod;
 use vbi_solver::crossing::scenario::{RunError, Scenario, ScenarioRun};
@@ -42,6 +42,10 @@ pub struct RunArgs {
     /// Road roughness: `none` or an ISO 8608 class A..H.
     #[arg(long, value_name = "none|A..H")]
     roughness: Option<Surface>,
+    /// How the roughness meets the supports: `continuous` (one road along the viaduct,
+    /// default) or `independent` (a new realization on every span: a step at every joint).
+    #[arg(long, value_name = "continuous|independent")]
+    roughness_joints: Option<RoughnessJoints>,
     /// Seed of the roughness realizations (needs a rough road).
     #[arg(long, value_name = "S", allow_negative_numbers = true, value_parser = whole::<u64>)]
     seed: Option<u64>,
@@ -115,6 +119,16 @@ impl RunArgs {
         }
         if let Some(Surface(r)) = self.roughness {
             s.roughness = r;
+        }
+        if let Some(j) = self.roughness_joints {
+            if s.roughness.is_none() {
+                return Err(CliError::Input(
+                    "option `--roughness-joints` has no effect on a smooth road: give \
+                     `--roughness A..H` or a scenario with `roughness`"
+                        .into(),
+                ));
+            }
+            s.roughness_joints = j;
         }
         if let Some(v) = self.seed {
             if s.roughness.is_none() {
@@ -236,6 +250,19 @@ impl Observer for RunObserver {
 
 /// `vbi run`.
 pub(crate) fn run(args: RunArgs) -> Result<(), CliError> {
+    run_and_print(&args).inspect_err(|_| {
+        // The history of a failed run is never written; a file of an earlier run is left as
+        // it was, and said to be so, rather than taken for this run's.
+        if let Some(p) = args.history.as_deref().filter(|p| p.is_file()) {
+            note!(
+                "note: `{}` was not written; it still holds an earlier run",
+                p.display()
+            );
+        }
+    })
+}
+
+fn run_and_print(args: &RunArgs) -> Result<(), CliError> {
     let scenario = args.scenario()?;
     if let Some(p) = &args.history {
         // Refuse a target that cannot be written before the crossing runs.
@@ -260,13 +287,16 @@ pub(crate) fn run(args: RunArgs) -> Result<(), CliError> {
         vaf,
         step_check,
         warnings,
-    } = scenario.run_observed(&mut obs).map_err(|e| match e {
-        RunError::History(source) => history_error(source),
-        e => CliError::Run(e),
-    })?;
-    if let Some(csv) = obs.csv.take() {
-        csv.into_inner().commit()?;
-    }
+    } = scenario
+        .run_observed(&mut obs)
+        .map_err(|e| match e {
+            RunError::History(source) => history_error(source),
+            e => CliError::Run(e),
+        })
+        .and_then(|run| match obs.csv.take() {
+            Some(csv) => Ok(csv.into_inner().commit().map(|()| run)?),
+            None => Ok(run),
+        })?;
     for w in &warnings {
         note!("warning: {w}");
     }
@@ -297,8 +327,14 @@ pub(crate) fn run(args: RunArgs) -> Result<(), CliError> {
                 (None, Some(h)) => format!("{} mm", Sig(h)),
                 (None, None) => "L/400".to_string(),
             },
-            s.roughness
-                .map_or("none".to_string(), |c| format!("{c:?} (seed {})", s.seed)),
+            s.roughness.map_or("none".to_string(), |c| format!(
+                "{c:?} (seed {}, {} across joints)",
+                s.seed,
+                match s.roughness_joints {
+                    RoughnessJoints::Continuous => "continuous",
+                    RoughnessJoints::Independent => "independent",
+                }
+            )),
             s.damping
                 .as_ref()
                 .map_or(format!("{}", s.damping_ratio), |d| format!("{d:?}")),

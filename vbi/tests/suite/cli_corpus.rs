@@ -230,6 +230,16 @@ fn command_line_misuse() {
             2,
             "option `--seed` has no effect on a smooth road",
         ),
+        (
+            &["run", "--roughness-joints", "independent"],
+            2,
+            "option `--roughness-joints` has no effect on a smooth road",
+        ),
+        (
+            &["run", "--roughness", "B", "--roughness-joints", "stepped"],
+            2,
+            "`stepped` is not `continuous` or `independent`",
+        ),
         // Benchmarks refuse what is absurd before running for hours.
         (
             &["bench", "derive", "--max-trailers", "100"],

@@ -175,3 +175,23 @@ fn the_header_names_a_hog_table_rather_than_the_default_hog() {
     assert!(!header.contains("L/400"), "{header}");
     let _ = std::fs::remove_dir_all(&d);
 }
+
+#[test]
+fn a_failed_run_says_that_an_old_history_file_is_not_its_own() {
+    // A run refused after an earlier run wrote h.csv used to leave h.csv in place without a
+    // word, to be taken for this run's history. It is kept (nothing lost) and said to be old.
+    let d = tmpdir("stale-history");
+    std::fs::write(d.join("h.csv"), "earlier\n").unwrap();
+    let out = vbi(&["run", "--speed-kmh", "-80", "--history", "h.csv"], &d);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("`h.csv` was not written; it still holds an earlier run"),
+        "{err}"
+    );
+    assert_eq!(
+        std::fs::read_to_string(d.join("h.csv")).unwrap(),
+        "earlier\n"
+    );
+    let _ = std::fs::remove_dir_all(&d);
+}
