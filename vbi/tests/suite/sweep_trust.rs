@@ -618,3 +618,53 @@ fn dry_run_into_a_closed_pipe_does_not_panic() {
     assert!(!e.contains("panicked"), "{e}");
     assert_ne!(status.code(), Some(101), "{e}");
 }
+
+#[test]
+fn keep_going_records_a_failed_case_through_the_binary_and_a_resume_retries_it() {
+    // 500 km/h is beyond what one retained mode resolves (367.5 km/h on 28 m: L f_1), so that
+    // case fails while 80 km/h runs. Without `--keep-going` the first failure ends the sweep
+    // (exit 3); with it, the failed case is a row with its reason, the sweep goes on, and exits
+    // 3 at the end; a second run retries the failed case only.
+    let d = Scratch::new("keep-going");
+    let args = |keep: bool| {
+        let mut a = vec![
+            "sweep",
+            "--vehicle",
+            "sa5",
+            "--spans",
+            "1",
+            "--modes",
+            "1",
+            "--speed-kmh",
+            "80,500",
+            "--out",
+            "s.csv",
+            "--quiet",
+        ];
+        if keep {
+            a.push("--keep-going");
+        }
+        a
+    };
+    let out = vbi(&args(false), d.path());
+    assert_eq!(
+        out.status.code(),
+        Some(3),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let out = vbi(&args(true), d.path());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(3), "{err}");
+    assert!(err.contains("1 failed"), "{err}");
+    let text = std::fs::read_to_string(d.join("s.csv")).unwrap();
+    let rows: Vec<&str> = text.lines().skip(1).collect();
+    assert_eq!(rows.len(), 2, "{text}");
+    let failed: Vec<&&str> = rows.iter().filter(|r| r.contains("too fast")).collect();
+    assert_eq!(failed.len(), 1, "{text}");
+    assert!(failed[0].contains(",500,"), "{text}");
+    let out = vbi(&args(true), d.path());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(3), "{err}");
+    assert!(err.contains("1 resumed, 0 computed, 1 failed"), "{err}");
+}
