@@ -298,6 +298,26 @@ pub struct ScenarioRun {
     pub warnings: Vec<crate::warning::Warning>,
 }
 
+impl ScenarioRun {
+    /// The result as `vbi run --json` prints it (docs/json.md): the scenario that ran, the
+    /// step and its check, every span's results, the single-span DAF and VAF, the tyre force
+    /// extremes and the warnings. Kept here so that every front end (the command line, the
+    /// Python package) writes the same document.
+    pub fn to_json(&self) -> serde_json::Value {
+        serde_json::json!({
+            "scenario": self.scenario,
+            "dt_s": self.crossing.dt,
+            "steps": self.crossing.steps,
+            "step_check": self.step_check,
+            "spans": self.crossing.span_results,
+            "single_span_daf": self.single_span_daf,
+            "vaf": self.vaf,
+            "tyres": self.crossing.tyres,
+            "warnings": self.warnings,
+        })
+    }
+}
+
 fn field(field: &'static str, reason: impl Into<String>) -> ScenarioError {
     ScenarioError::Field {
         field,

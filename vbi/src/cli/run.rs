@@ -280,14 +280,7 @@ fn run_and_print(args: &RunArgs) -> Result<(), CliError> {
         },
         None => CliError::Io(source),
     };
-    let ScenarioRun {
-        scenario: s,
-        crossing: main,
-        single_span_daf: single,
-        vaf,
-        step_check,
-        warnings,
-    } = scenario
+    let result = scenario
         .run_observed(&mut obs)
         .map_err(|e| match e {
             RunError::History(source) => history_error(source),
@@ -297,23 +290,22 @@ fn run_and_print(args: &RunArgs) -> Result<(), CliError> {
             Some(csv) => Ok(csv.into_inner().commit().map(|()| run)?),
             None => Ok(run),
         })?;
-    for w in &warnings {
+    let ScenarioRun {
+        scenario: s,
+        crossing: main,
+        single_span_daf: single,
+        vaf,
+        step_check,
+        warnings,
+    } = &result;
+    let (single, vaf) = (*single, *vaf);
+    for w in warnings {
         note!("warning: {w}");
     }
     let mut out = std::io::stdout().lock();
     if args.json {
-        let json = serde_json::json!({
-            "scenario": s,
-            "dt_s": main.dt,
-            "steps": main.steps,
-            "step_check": step_check,
-            "spans": main.span_results,
-            "single_span_daf": single,
-            "vaf": vaf,
-            "tyres": main.tyres,
-            "warnings": warnings,
-        });
-        let text = serde_json::to_string_pretty(&json).map_err(std::io::Error::other)?;
+        let text =
+            serde_json::to_string_pretty(&result.to_json()).map_err(std::io::Error::other)?;
         writeln!(out, "{text}")?;
     } else {
         writeln!(
