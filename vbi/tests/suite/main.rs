@@ -7,5 +7,6 @@ mod cli_corpus;
 mod codegen;
 mod run_numerics;
 mod streams;
+mod support;
 mod sweep_trust;
 mod table3;

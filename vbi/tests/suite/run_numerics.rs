@@ -1,32 +1,9 @@
 //! `vbi run` and the trust in its numbers: refusals that name the speed, the step check and
 //! the tyre forces in its JSON, and a history file that is complete or absent.
 
-use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Command;
 
-fn vbi(args: &[&str], dir: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_vbi"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("vbi runs")
-}
-
-fn tmpdir(tag: &str) -> std::path::PathBuf {
-    let d = std::env::temp_dir().join(format!("vbi-run-numerics-{tag}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn entries(dir: &Path) -> Vec<String> {
-    let mut v: Vec<String> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    v.sort();
-    v
-}
+use super::support::{entries, tmpdir, vbi};
 
 #[test]
 fn a_speed_the_modes_cannot_resolve_is_refused_naming_the_speed() {

@@ -2,19 +2,14 @@
 //! device or an unwritable output exits 1 naming stdout or the file, and outputs that are
 //! links, FIFOs or devices are written through or refused, never hung on or destroyed.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Child, Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
+use super::support::tmpdir;
+
 fn vbi() -> Command {
     Command::new(env!("CARGO_BIN_EXE_vbi"))
-}
-
-fn tmpdir(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("vbi-streams-{tag}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
 }
 
 /// Wait for `child`, killing it if it has not ended after `limit`: a hang guard (a FIFO

@@ -9,13 +9,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::time::Duration;
 
-fn vbi(args: &[&str], dir: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_vbi"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("vbi runs")
-}
+use super::support::vbi;
 
 /// A scratch directory, removed when dropped.
 struct Scratch(PathBuf);
