@@ -4,8 +4,6 @@
 
 use std::io::{self, Write};
 
-use crate::crossing::response::Midspan;
-
 /// What one history row holds, in column order.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Layout {
@@ -15,6 +13,17 @@ pub struct Layout {
     pub tyre_names: Vec<String>,
     /// Vehicle DOF names.
     pub vehicle_names: Vec<String>,
+}
+
+/// Midspan response of one span at one instant.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Midspan {
+    /// Bending moment, N m (sagging positive).
+    pub moment: f64,
+    /// Deflection, m (upward positive).
+    pub deflection: f64,
+    /// Acceleration, m/s^2 (upward positive).
+    pub acceleration: f64,
 }
 
 /// One recorded instant.

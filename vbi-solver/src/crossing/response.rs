@@ -20,7 +20,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::bridge::span::{deflection_influence, moment_influence};
 use crate::crossing::coupling::CoupledSystem;
-pub use crate::crossing::history::History;
+pub use crate::crossing::history::{History, Midspan};
 use crate::crossing::history::{Layout, Observer, PROGRESS_EVERY, Sample, Unobserved};
 use crate::crossing::integrate::{
     FastStepper, IntegrationError, Newmark, State, Stepper, default_dt,
@@ -63,17 +63,6 @@ struct Probe {
     twozw: Vec<f64>,
     inv_w2: Vec<f64>,
     inv_48ei: f64,
-}
-
-/// Midspan response of one span at one instant.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Midspan {
-    /// Bending moment, N m (sagging positive).
-    pub moment: f64,
-    /// Deflection, m (upward positive).
-    pub deflection: f64,
-    /// Acceleration, m/s^2 (upward positive).
-    pub acceleration: f64,
 }
 
 /// Evaluates midspan responses of every span from a [`State`].
