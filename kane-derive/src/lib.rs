@@ -48,7 +48,11 @@
 //!
 //! # Example
 //!
-//! ```
+//! (Not run as a doctest: a doctest would need kane-core's `numeric` feature as a
+//! dev-dependency, which also turns it on in the macro's own build and compiles nalgebra twice.
+//! The same example runs as `the_crate_documentation_example` in `kane-derive/ui-tests`.)
+//!
+//! ```ignore
 //! use kane_derive::vehicle;
 //!
 //! vehicle! {

@@ -1,5 +1,5 @@
 //! A declaration that compiles, used as the UI tests' baseline: every mistake file in
-//! `ui-tests/tests/ui/` is this vehicle with one thing wrong.
+//! `tests/ui/` is this vehicle with one thing wrong.
 
 use kane_core::numeric::VehicleModel;
 
@@ -68,4 +68,36 @@ fn axle_defaults_give_the_same_model_as_explicit_fields() {
     assert_eq!(Semi::mass(&p), SemiByRole::mass(&q));
     assert_eq!(Semi::stiffness(&p), SemiByRole::stiffness(&q));
     assert_eq!(Semi::damping(&p), SemiByRole::damping(&q));
+}
+
+kane_derive::vehicle! {
+    /// A quarter car: body on a suspension, wheel on a tyre.
+    pub QuarterCar {
+        source: "illustrative",
+        params {
+            /// Suspension stiffness, N/m.
+            k_s: 15825.0,
+        }
+        unit body {
+            mass: 250.0,
+            axle wheel at 0.0 (drive) { mass: 37.5, k_s: k_s, c_s: 1500.0, k_t: 163250.0 },
+        }
+    }
+}
+
+/// The example of kane-derive's crate documentation, run here (kane-derive has no
+/// dev-dependencies: see its Cargo.toml). Keep the two equal.
+#[test]
+fn the_crate_documentation_example() {
+    let p = QuarterCarParams::default();
+    assert_eq!(QuarterCar::DOF, 2);
+    assert_eq!(QuarterCar::DOF_NAMES, ["body.z", "wheel.z"]);
+    let k = QuarterCar::stiffness(&p); // nalgebra::SMatrix<f64, 2, 2>
+    assert_eq!(k[(0, 0)], 15825.0);
+    assert_eq!(k[(1, 1)], 15825.0 + 163250.0);
+    let stiffer = QuarterCarParams { k_s: 20000.0, ..p };
+    assert_eq!(QuarterCar::stiffness(&stiffer)[(0, 1)], -20000.0);
+    // The whole weight rests on the tyre.
+    let w = QuarterCar::static_loads_n(&p, kane_core::StaticLoads::Equilibrium).unwrap();
+    assert!((w[0] - (250.0 + 37.5) * 9.81).abs() < 1e-9);
 }
