@@ -1,5 +1,7 @@
 //! A crossing scenario as one serde (RON) document, with the embedded default of `vbi run`,
-//! validation that names the offending field, and assembly of the coupled system.
+//! and assembly of the coupled system; its validation, which names the offending field, is
+//! [`validate`](Scenario::validate) (`validate.rs`), and its run as `vbi run` runs it, with the
+//! time-step check, is [`run`](Scenario::run) (`run.rs`).
 //!
 //! Units at this boundary follow the command line: speed in km/h, hog in mm; everything else SI.
 //! The default is the paper's Sec. 5 case: B-double (Table 1 loads), 15 spans of 28 m,
@@ -8,7 +10,6 @@
 use std::path::PathBuf;
 
 use kane_core::StaticLoads;
-use kane_core::digits::Sig;
 use kane_core::numeric::LinearVehicle;
 use serde::{Deserialize, Serialize};
 
@@ -18,51 +19,23 @@ use crate::bridge::profile::{
 use crate::bridge::span::{Damping, Span};
 use crate::bridge::viaduct::{Viaduct, ViaductError};
 use crate::crossing::coupling::{CoupledSystem, CouplingError};
-use crate::crossing::history::{History, Observer, Unobserved};
-use crate::crossing::integrate::{
-    FastStepper, IntegrationError, MAX_STEPS, Newmark, check_parameters, default_dt,
-};
-use crate::crossing::response::{
-    CrossError, Crossing, CrossingOptions, StaticMethod, cross, run_observed, vaf,
-};
+use crate::crossing::integrate::Newmark;
+use crate::crossing::response::{CrossingOptions, StaticMethod};
 use crate::ron_input::RonError;
 use crate::vehicle::{self, VehicleError};
-use crate::warning::Warning;
+
+mod run;
+mod validate;
+
+pub use run::{MAX_STEP_HALVINGS, RunError, STEP_CHECK_TOLERANCE, ScenarioRun, StepCheck};
+pub use validate::{
+    FLEXURAL_RIGIDITY_NM2, MASS_PER_LENGTH_KG_M, MAX_MODES, MAX_ROAD_M, MAX_SPANS, MAX_SPEED_KMH,
+    SPAN_LENGTH_M,
+};
 
 /// Default bridge damping ratio (all modes): 0.5 %. The paper does not state it; 0.5 % is the
 /// best match to its Table 3 (`docs/validation.md`).
 pub const DEFAULT_DAMPING_RATIO: f64 = 0.005;
-
-/// Largest number of spans a scenario may have (a larger count is a typo, and would exhaust
-/// memory before anything could report it).
-pub const MAX_SPANS: usize = 1000;
-
-/// Longest road a scenario may describe (approach, spans and departure), m. Roughness is
-/// sampled every [`crate::bridge::profile::ROUGHNESS_DX_M`], so this also bounds its memory.
-pub const MAX_ROAD_M: f64 = 100_000.0;
-
-/// Span lengths a scenario may have, m: a simply-supported girder span of a road bridge is
-/// some 10..60 m (the longest about 100 m); outside 1..300 m the value is a slip (mm for m, a
-/// viaduct's length for a span's) and the beam model no road bridge.
-pub const SPAN_LENGTH_M: (f64, f64) = (1.0, 300.0);
-
-/// Deck mass per unit length, kg/m: road girder decks weigh some 5e3..5e4 kg/m; outside
-/// 10..1e6 kg/m the value is a slip (t/m for kg/m).
-pub const MASS_PER_LENGTH_KG_M: (f64, f64) = (10.0, 1.0e6);
-
-/// Flexural rigidity of a span, N m^2: road girders have some 1e9..1e12; outside 1e6..1e14 the
-/// value is a slip (kN m^2 or N mm^2 for N m^2).
-pub const FLEXURAL_RIGIDITY_NM2: (f64, f64) = (1.0e6, 1.0e14);
-
-/// Highest speed a scenario may have, km/h: above the fastest wheeled run (575 km/h), so that
-/// moving-load resonance studies beyond truck speeds still run (the paper stops at 140 km/h);
-/// faster is a slip, mostly a digit. The retained modes bound the speed further
-/// ([`crate::crossing::integrate::max_resolved_speed`]).
-pub const MAX_SPEED_KMH: f64 = 600.0;
-
-/// Most modes per span: the 200th mode of a 28 m span is at 40 000 times the first frequency,
-/// far beyond anything a vehicle excites, and the cost grows with the count.
-pub const MAX_MODES: usize = 200;
 
 /// A crossing scenario. Every field has the default of `vbi run`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -219,147 +192,6 @@ pub enum ScenarioError {
     Coupling(#[from] CouplingError),
 }
 
-/// Why a scenario's run ([`Scenario::run`]) failed: bad input, the integration, or the
-/// observer that takes its time history.
-#[derive(Debug, thiserror::Error)]
-pub enum RunError {
-    /// The scenario (or its vehicle) is unusable.
-    #[error(transparent)]
-    Scenario(#[from] ScenarioError),
-    /// The integration failed (bad Newmark parameters, or a non-finite or diverging solution).
-    #[error(transparent)]
-    Integration(#[from] IntegrationError),
-    /// The observer could not take a sample (writing the time history failed).
-    #[error("writing the time history")]
-    History(#[source] std::io::Error),
-}
-
-impl From<CrossError> for RunError {
-    fn from(e: CrossError) -> RunError {
-        match e {
-            CrossError::Integration(e) => RunError::Integration(e),
-            CrossError::History(e) => RunError::History(e),
-        }
-    }
-}
-
-/// Largest change of any span's DAF between the run's time step and the compared one that the
-/// step check accepts: 0.5 % of a DAF near 1. The sampling of the peak alone moves the
-/// paper's DAFs by up to 1.3e-3 between 1 and 2 ms (docs/validation.md), so a tighter
-/// tolerance would halve steps that are right; a step that is wrong moves them by far more
-/// (7 % for stiff tyres at the old default step).
-pub const STEP_CHECK_TOLERANCE: f64 = 5.0e-3;
-
-/// Most halvings of the default time step the step check makes before it gives up and warns
-/// (each doubles the cost of the run).
-pub const MAX_STEP_HALVINGS: usize = 6;
-
-/// The step check of a run: the DAF of every span at the step that ran against a second run
-/// at twice that step (or half, where twice is refused), the default step halved until the
-/// two agree within [`STEP_CHECK_TOLERANCE`].
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct StepCheck {
-    /// The time step of the results, s.
-    pub dt_s: f64,
-    /// The time step it was compared with, s.
-    pub compared_dt_s: f64,
-    /// Largest change of a span's moment DAF between the two.
-    pub max_daf_change: f64,
-    /// [`STEP_CHECK_TOLERANCE`].
-    pub tolerance: f64,
-    /// How often the default step was halved to pass (0 for a step the user set, which is
-    /// checked but kept).
-    pub halvings: usize,
-}
-
-impl StepCheck {
-    /// Whether the DAF moved by at most the tolerance.
-    pub fn passed(&self) -> bool {
-        self.max_daf_change <= self.tolerance
-    }
-}
-
-/// A scenario run as `vbi run` runs it: the crossing of its viaduct and the VAF.
-#[derive(Clone, Debug)]
-pub struct ScenarioRun {
-    /// The scenario that ran: the one given with its static loads resolved (`Some`).
-    pub scenario: Scenario,
-    /// The crossing of the whole viaduct.
-    pub crossing: Crossing,
-    /// DAF of the equivalent single span ([`Scenario::single_span`]); on a one-span viaduct,
-    /// that span's DAF. Crossed at the time step of `crossing`.
-    pub single_span_daf: f64,
-    /// Viaduct amplification factor, [`vaf`] of the two.
-    pub vaf: f64,
-    /// The time step check of `crossing`.
-    pub step_check: StepCheck,
-    /// What is suspect about these numbers (empty when nothing is): a failed step check, a
-    /// tyre that lifts off.
-    pub warnings: Vec<crate::warning::Warning>,
-}
-
-impl ScenarioRun {
-    /// The result as `vbi run --json` prints it (docs/json.md): the scenario that ran, the
-    /// step and its check, every span's results, the single-span DAF and VAF, the tyre force
-    /// extremes and the warnings. Kept here so that every front end (the command line, the
-    /// Python package) writes the same document.
-    pub fn to_json(&self) -> serde_json::Value {
-        serde_json::json!({
-            "scenario": self.scenario,
-            "dt_s": self.crossing.dt,
-            "steps": self.crossing.steps,
-            "step_check": self.step_check,
-            "spans": self.crossing.span_results,
-            "single_span_daf": self.single_span_daf,
-            "vaf": self.vaf,
-            "tyres": self.crossing.tyres,
-            "warnings": self.warnings,
-        })
-    }
-}
-
-fn field(field: &'static str, reason: impl Into<String>) -> ScenarioError {
-    ScenarioError::Field {
-        field,
-        reason: reason.into(),
-    }
-}
-
-fn positive(name: &'static str, v: f64) -> Result<(), ScenarioError> {
-    if v.is_finite() && v > 0.0 {
-        Ok(())
-    } else {
-        Err(field(
-            name,
-            format!("must be positive and finite, got {}", Sig(v)),
-        ))
-    }
-}
-
-/// `v` is positive, finite and within `(lo, hi)` `unit`, the range of `what`, else an error
-/// naming the field.
-fn within(
-    name: &'static str,
-    v: f64,
-    (lo, hi): (f64, f64),
-    unit: &str,
-    what: &str,
-) -> Result<(), ScenarioError> {
-    positive(name, v)?;
-    if v < lo || v > hi {
-        return Err(field(
-            name,
-            format!(
-                "{} {unit} is outside {}..{} {unit}, {what}",
-                Sig(v),
-                Sig(lo),
-                Sig(hi)
-            ),
-        ));
-    }
-    Ok(())
-}
-
 impl Scenario {
     /// Parse RON text (missing fields take the defaults).
     pub fn from_ron(text: &str) -> Result<Scenario, ScenarioError> {
@@ -377,140 +209,6 @@ impl Scenario {
         self.span_lengths_m
             .clone()
             .unwrap_or_else(|| vec![self.span_length_m; self.spans])
-    }
-
-    /// Check every field that does not need the vehicle: each is finite, of the right sign,
-    /// and within the bounds of a road bridge ([`SPAN_LENGTH_M`], [`MAX_SPEED_KMH`] ...).
-    pub fn validate(&self) -> Result<(), ScenarioError> {
-        const SPANS: &str = "the range of simply-supported road bridge spans";
-        if self.span_lengths_m.is_none() {
-            if self.spans == 0 {
-                return Err(field("spans", "must be at least 1"));
-            }
-            if self.spans > MAX_SPANS {
-                return Err(field(
-                    "spans",
-                    format!("{} is more than {MAX_SPANS}", self.spans),
-                ));
-            }
-            within(
-                "span_length_m",
-                self.span_length_m,
-                SPAN_LENGTH_M,
-                "m",
-                SPANS,
-            )?;
-        } else {
-            let l = self.lengths();
-            if l.is_empty() {
-                return Err(field("span_lengths_m", "must hold at least one span"));
-            }
-            if l.len() > MAX_SPANS {
-                return Err(field(
-                    "span_lengths_m",
-                    format!("{} spans is more than {MAX_SPANS}", l.len()),
-                ));
-            }
-            for v in l {
-                within("span_lengths_m", v, SPAN_LENGTH_M, "m", SPANS)?;
-            }
-        }
-        within(
-            "mass_per_length_kg_m",
-            self.mass_per_length_kg_m,
-            MASS_PER_LENGTH_KG_M,
-            "kg/m",
-            "the range of road bridge decks",
-        )?;
-        within(
-            "flexural_rigidity_nm2",
-            self.flexural_rigidity_nm2,
-            FLEXURAL_RIGIDITY_NM2,
-            "N m^2",
-            "the range of road bridge girders",
-        )?;
-        positive("speed_kmh", self.speed_kmh)?;
-        if self.speed_kmh > MAX_SPEED_KMH {
-            return Err(field(
-                "speed_kmh",
-                format!(
-                    "{} km/h is faster than {} km/h, beyond any wheeled vehicle",
-                    Sig(self.speed_kmh),
-                    Sig(MAX_SPEED_KMH)
-                ),
-            ));
-        }
-        if self.modes == 0 {
-            return Err(field("modes", "must be at least 1"));
-        }
-        if self.modes > MAX_MODES {
-            return Err(field(
-                "modes",
-                format!("{} is more than {MAX_MODES}", self.modes),
-            ));
-        }
-        if self.damping.is_none()
-            && !(self.damping_ratio.is_finite() && (0.0..1.0).contains(&self.damping_ratio))
-        {
-            return Err(field(
-                "damping_ratio",
-                format!(
-                    "must lie in [0, 1) (1 is critical damping: no vibration at all), got {}",
-                    Sig(self.damping_ratio)
-                ),
-            ));
-        }
-        for (name, v) in [
-            ("approach_m", self.approach_m),
-            ("departure_m", self.departure_m),
-        ] {
-            if !(v.is_finite() && v >= 0.0) {
-                return Err(field(
-                    name,
-                    format!("must be zero or positive, got {}", Sig(v)),
-                ));
-            }
-        }
-        let road = self.lengths().iter().sum::<f64>() + self.approach_m + self.departure_m;
-        if road > MAX_ROAD_M {
-            let name = if self.approach_m > self.departure_m && self.approach_m > road / 2.0 {
-                "approach_m"
-            } else if self.departure_m > road / 2.0 {
-                "departure_m"
-            } else if self.span_lengths_m.is_some() {
-                "span_lengths_m"
-            } else {
-                "span_length_m"
-            };
-            return Err(field(
-                name,
-                format!(
-                    "the road would be {} m long, more than {} m",
-                    Sig(road),
-                    Sig(MAX_ROAD_M)
-                ),
-            ));
-        }
-        if let Some(h) = self.hog_mm {
-            // A rise beyond L/100 is not a prestress hog any more; a downward "hog" of the same size
-            // (sag) is allowed for studies.
-            let lmin = self.lengths().into_iter().fold(f64::INFINITY, f64::min);
-            if !h.is_finite() || h.abs() > lmin * 1000.0 / 100.0 {
-                return Err(field(
-                    "hog_mm",
-                    format!(
-                        "{} mm makes no sense for a {} m span (|hog| must be at most L/100 = {} mm)",
-                        Sig(h),
-                        Sig(lmin),
-                        Sig(lmin * 10.0)
-                    ),
-                ));
-            }
-        }
-        if let Some(dt) = self.dt_s {
-            positive("dt_s", dt)?;
-        }
-        Ok(())
     }
 
     /// Speed, m/s.
@@ -629,135 +327,6 @@ impl Scenario {
         Ok(CoupledSystem::new(vehicle, v, p, self.speed_ms())?)
     }
 
-    /// Run the scenario as `vbi run` does: resolve its vehicle, cross the viaduct (with time
-    /// histories in memory if `history`), check the time step ([`StepCheck`]), cross the
-    /// equivalent single span unless the viaduct has one span, form the VAF, and warn about
-    /// what is suspect.
-    pub fn run(&self, history: bool) -> Result<ScenarioRun, RunError> {
-        if history {
-            let mut h = History::default();
-            let mut r = self.run_observed(&mut h)?;
-            r.crossing.history = Some(h);
-            Ok(r)
-        } else {
-            self.run_observed(&mut Unobserved)
-        }
-    }
-
-    /// [`Scenario::run`] with the viaduct's crossing watched by `obs` (its history streamed,
-    /// its progress). When the step check halves the default step, `obs` sees the run at the
-    /// finer step begin again ([`Observer::begin`]); the rows of the last run are those of the
-    /// results.
-    pub fn run_observed(&self, obs: &mut dyn Observer) -> Result<ScenarioRun, RunError> {
-        let (vehicle, loads, mut warnings) =
-            vehicle::resolve_with_warnings(&self.vehicle, self.static_loads)
-                .map_err(ScenarioError::from)?;
-        let scenario = Scenario {
-            static_loads: Some(loads),
-            ..self.clone()
-        };
-        let sys = scenario.couple(vehicle.clone())?;
-        let opts = scenario.options(false);
-        let nm = opts.newmark;
-        let user_dt = scenario.dt_s;
-        let mut dt = user_dt.unwrap_or_else(|| default_dt(&sys));
-        check_parameters(&sys, &nm, dt)?;
-        let at = |dt: f64, obs: &mut dyn Observer| -> Result<Crossing, RunError> {
-            let mut stepper = FastStepper::new(&sys, nm, dt)?;
-            Ok(run_observed(&sys, &mut stepper, opts.static_method, obs)?)
-        };
-        let change = |a: &Crossing, b: &Crossing| {
-            a.span_results
-                .iter()
-                .zip(&b.span_results)
-                .map(|(x, y)| (x.daf - y.daf).abs())
-                .fold(0.0, f64::max)
-        };
-        // The compared run: twice the step (half the cost) where the parameters admit it.
-        let (mut crossing, compared_dt, mut max_change) =
-            if check_parameters(&sys, &nm, 2.0 * dt).is_ok() {
-                let coarse = at(2.0 * dt, &mut ProgressOnly(obs))?;
-                let fine = at(dt, obs)?;
-                let c = change(&coarse, &fine);
-                (fine, 2.0 * dt, c)
-            } else {
-                let fine = at(dt, obs)?;
-                let finer = at(dt / 2.0, &mut ProgressOnly(obs))?;
-                let c = change(&fine, &finer);
-                (fine, dt / 2.0, c)
-            };
-        let mut compared_dt = compared_dt;
-        let mut halvings = 0;
-        while user_dt.is_none()
-            && max_change > STEP_CHECK_TOLERANCE
-            && halvings < MAX_STEP_HALVINGS
-            && check_parameters(&sys, &nm, dt / 2.0).is_ok()
-        {
-            let finer = at(dt / 2.0, obs)?;
-            max_change = change(&crossing, &finer);
-            compared_dt = dt;
-            dt /= 2.0;
-            crossing = finer;
-            halvings += 1;
-        }
-        let step_check = StepCheck {
-            dt_s: dt,
-            compared_dt_s: compared_dt,
-            max_daf_change: max_change,
-            tolerance: STEP_CHECK_TOLERANCE,
-            halvings,
-        };
-        let single_span_daf = if scenario.lengths().len() == 1 {
-            crossing.span_results[0].daf
-        } else {
-            let mut single = scenario.single_span();
-            single.dt_s = Some(dt);
-            cross(&single.couple(vehicle)?, &single.options(false))?.span_results[0].daf
-        };
-        if !step_check.passed() {
-            let what = if user_dt.is_some() {
-                "set a smaller `dt`".to_string()
-            } else {
-                format!(
-                    "after {halvings} halvings of the default step; set a smaller `dt` (at most \
-                     {} steps)",
-                    Sig(MAX_STEPS)
-                )
-            };
-            warnings.push(Warning::new(
-                "dt",
-                format!(
-                    "the DAF is not converged in the time step: it moves by {} between dt = {} s \
-                     and {} s, more than {}; {what}",
-                    Sig(max_change),
-                    Sig(dt),
-                    Sig(compared_dt),
-                    Sig(STEP_CHECK_TOLERANCE)
-                ),
-            ));
-        }
-        for t in crossing.lifted_tyres() {
-            warnings.push(Warning::new(
-                format!("tyre `{}`", t.axle),
-                format!(
-                    "lifts off the road: its force falls to {} kN (static load {} kN). The linear \
-                     model holds a tyre glued to the road, so the responses after that instant \
-                     are not those of a real vehicle",
-                    Sig(t.min_force_n / 1e3),
-                    Sig(t.static_load_n / 1e3)
-                ),
-            ));
-        }
-        Ok(ScenarioRun {
-            vaf: vaf(&crossing, single_span_daf),
-            scenario,
-            crossing,
-            single_span_daf,
-            step_check,
-            warnings,
-        })
-    }
-
     /// The same scenario on one span (the first one): the "equivalent single span" of the VAF.
     pub fn single_span(&self) -> Scenario {
         let mut s = self.clone();
@@ -776,16 +345,6 @@ impl Scenario {
             static_method: self.static_method,
             history,
         }
-    }
-}
-
-/// Forwards only the progress of a run to another observer: the compared run of the step
-/// check counts in the progress but writes no history.
-struct ProgressOnly<'a>(&'a mut dyn Observer);
-
-impl Observer for ProgressOnly<'_> {
-    fn progress(&mut self, step: usize, steps: usize) {
-        self.0.progress(step, steps);
     }
 }
 

@@ -1,0 +1,215 @@
+//! Validation of a scenario: every field within the bounds of a road bridge and a road
+//! vehicle, refused with the field named and the bound it passes (four significant digits).
+
+use kane_core::digits::Sig;
+
+use super::{Scenario, ScenarioError};
+
+/// Largest number of spans a scenario may have (a larger count is a typo, and would exhaust
+/// memory before anything could report it).
+pub const MAX_SPANS: usize = 1000;
+
+/// Longest road a scenario may describe (approach, spans and departure), m. Roughness is
+/// sampled every [`crate::bridge::profile::ROUGHNESS_DX_M`], so this also bounds its memory.
+pub const MAX_ROAD_M: f64 = 100_000.0;
+
+/// Span lengths a scenario may have, m: a simply-supported girder span of a road bridge is
+/// some 10..60 m (the longest about 100 m); outside 1..300 m the value is a slip (mm for m, a
+/// viaduct's length for a span's) and the beam model no road bridge.
+pub const SPAN_LENGTH_M: (f64, f64) = (1.0, 300.0);
+
+/// Deck mass per unit length, kg/m: road girder decks weigh some 5e3..5e4 kg/m; outside
+/// 10..1e6 kg/m the value is a slip (t/m for kg/m).
+pub const MASS_PER_LENGTH_KG_M: (f64, f64) = (10.0, 1.0e6);
+
+/// Flexural rigidity of a span, N m^2: road girders have some 1e9..1e12; outside 1e6..1e14 the
+/// value is a slip (kN m^2 or N mm^2 for N m^2).
+pub const FLEXURAL_RIGIDITY_NM2: (f64, f64) = (1.0e6, 1.0e14);
+
+/// Highest speed a scenario may have, km/h: above the fastest wheeled run (575 km/h), so that
+/// moving-load resonance studies beyond truck speeds still run (the paper stops at 140 km/h);
+/// faster is a slip, mostly a digit. The retained modes bound the speed further
+/// ([`crate::crossing::integrate::max_resolved_speed`]).
+pub const MAX_SPEED_KMH: f64 = 600.0;
+
+/// Most modes per span: the 200th mode of a 28 m span is at 40 000 times the first frequency,
+/// far beyond anything a vehicle excites, and the cost grows with the count.
+pub const MAX_MODES: usize = 200;
+
+fn field(field: &'static str, reason: impl Into<String>) -> ScenarioError {
+    ScenarioError::Field {
+        field,
+        reason: reason.into(),
+    }
+}
+
+fn positive(name: &'static str, v: f64) -> Result<(), ScenarioError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(field(
+            name,
+            format!("must be positive and finite, got {}", Sig(v)),
+        ))
+    }
+}
+
+/// `v` is positive, finite and within `(lo, hi)` `unit`, the range of `what`, else an error
+/// naming the field.
+fn within(
+    name: &'static str,
+    v: f64,
+    (lo, hi): (f64, f64),
+    unit: &str,
+    what: &str,
+) -> Result<(), ScenarioError> {
+    positive(name, v)?;
+    if v < lo || v > hi {
+        return Err(field(
+            name,
+            format!(
+                "{} {unit} is outside {}..{} {unit}, {what}",
+                Sig(v),
+                Sig(lo),
+                Sig(hi)
+            ),
+        ));
+    }
+    Ok(())
+}
+
+impl Scenario {
+    /// Check every field that does not need the vehicle: each is finite, of the right sign,
+    /// and within the bounds of a road bridge ([`SPAN_LENGTH_M`], [`MAX_SPEED_KMH`] ...).
+    pub fn validate(&self) -> Result<(), ScenarioError> {
+        const SPANS: &str = "the range of simply-supported road bridge spans";
+        if self.span_lengths_m.is_none() {
+            if self.spans == 0 {
+                return Err(field("spans", "must be at least 1"));
+            }
+            if self.spans > MAX_SPANS {
+                return Err(field(
+                    "spans",
+                    format!("{} is more than {MAX_SPANS}", self.spans),
+                ));
+            }
+            within(
+                "span_length_m",
+                self.span_length_m,
+                SPAN_LENGTH_M,
+                "m",
+                SPANS,
+            )?;
+        } else {
+            let l = self.lengths();
+            if l.is_empty() {
+                return Err(field("span_lengths_m", "must hold at least one span"));
+            }
+            if l.len() > MAX_SPANS {
+                return Err(field(
+                    "span_lengths_m",
+                    format!("{} spans is more than {MAX_SPANS}", l.len()),
+                ));
+            }
+            for v in l {
+                within("span_lengths_m", v, SPAN_LENGTH_M, "m", SPANS)?;
+            }
+        }
+        within(
+            "mass_per_length_kg_m",
+            self.mass_per_length_kg_m,
+            MASS_PER_LENGTH_KG_M,
+            "kg/m",
+            "the range of road bridge decks",
+        )?;
+        within(
+            "flexural_rigidity_nm2",
+            self.flexural_rigidity_nm2,
+            FLEXURAL_RIGIDITY_NM2,
+            "N m^2",
+            "the range of road bridge girders",
+        )?;
+        positive("speed_kmh", self.speed_kmh)?;
+        if self.speed_kmh > MAX_SPEED_KMH {
+            return Err(field(
+                "speed_kmh",
+                format!(
+                    "{} km/h is faster than {} km/h, beyond any wheeled vehicle",
+                    Sig(self.speed_kmh),
+                    Sig(MAX_SPEED_KMH)
+                ),
+            ));
+        }
+        if self.modes == 0 {
+            return Err(field("modes", "must be at least 1"));
+        }
+        if self.modes > MAX_MODES {
+            return Err(field(
+                "modes",
+                format!("{} is more than {MAX_MODES}", self.modes),
+            ));
+        }
+        if self.damping.is_none()
+            && !(self.damping_ratio.is_finite() && (0.0..1.0).contains(&self.damping_ratio))
+        {
+            return Err(field(
+                "damping_ratio",
+                format!(
+                    "must lie in [0, 1) (1 is critical damping: no vibration at all), got {}",
+                    Sig(self.damping_ratio)
+                ),
+            ));
+        }
+        for (name, v) in [
+            ("approach_m", self.approach_m),
+            ("departure_m", self.departure_m),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(field(
+                    name,
+                    format!("must be zero or positive, got {}", Sig(v)),
+                ));
+            }
+        }
+        let road = self.lengths().iter().sum::<f64>() + self.approach_m + self.departure_m;
+        if road > MAX_ROAD_M {
+            let name = if self.approach_m > self.departure_m && self.approach_m > road / 2.0 {
+                "approach_m"
+            } else if self.departure_m > road / 2.0 {
+                "departure_m"
+            } else if self.span_lengths_m.is_some() {
+                "span_lengths_m"
+            } else {
+                "span_length_m"
+            };
+            return Err(field(
+                name,
+                format!(
+                    "the road would be {} m long, more than {} m",
+                    Sig(road),
+                    Sig(MAX_ROAD_M)
+                ),
+            ));
+        }
+        if let Some(h) = self.hog_mm {
+            // A rise beyond L/100 is not a prestress hog any more; a downward "hog" of the same size
+            // (sag) is allowed for studies.
+            let lmin = self.lengths().into_iter().fold(f64::INFINITY, f64::min);
+            if !h.is_finite() || h.abs() > lmin * 1000.0 / 100.0 {
+                return Err(field(
+                    "hog_mm",
+                    format!(
+                        "{} mm makes no sense for a {} m span (|hog| must be at most L/100 = {} mm)",
+                        Sig(h),
+                        Sig(lmin),
+                        Sig(lmin * 10.0)
+                    ),
+                ));
+            }
+        }
+        if let Some(dt) = self.dt_s {
+            positive("dt_s", dt)?;
+        }
+        Ok(())
+    }
+}
