@@ -278,7 +278,9 @@ pub struct SpanResult {
     pub max_total_deflection_m: f64,
     /// Largest static downward midspan deflection, m.
     pub max_static_deflection_m: f64,
-    /// Largest midspan acceleration magnitude, m/s^2.
+    /// Largest midspan acceleration magnitude, m/s^2. Serialized with its unit suffix, as
+    /// every other field and the sweep CSV's column; documents written before read back.
+    #[serde(rename = "max_abs_acceleration_ms2", alias = "max_abs_acceleration")]
     pub max_abs_acceleration: f64,
 }
 

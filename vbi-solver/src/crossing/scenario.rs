@@ -279,6 +279,11 @@ impl StepCheck {
     }
 }
 
+/// The `schema` of the document [`ScenarioRun::to_json`] builds (docs/json.md,
+/// docs/schemas/run.schema.json): its number changes when a key is removed, renamed or changes
+/// meaning, so a reader can refuse a document it does not know.
+pub const RUN_SCHEMA: &str = "kane-vbi/run/1";
+
 /// A scenario run as `vbi run` runs it: the crossing of its viaduct and the VAF.
 #[derive(Clone, Debug)]
 pub struct ScenarioRun {
@@ -305,6 +310,7 @@ impl ScenarioRun {
     /// Python package) writes the same document.
     pub fn to_json(&self) -> serde_json::Value {
         serde_json::json!({
+            "schema": RUN_SCHEMA,
             "scenario": self.scenario,
             "dt_s": self.crossing.dt,
             "steps": self.crossing.steps,

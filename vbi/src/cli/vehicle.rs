@@ -8,6 +8,27 @@ use kane_core::numeric::LinearVehicle;
 
 use super::{CliError, load_linear_vehicle, load_vehicle};
 
+/// The `schema` of the vehicle document of `vehicle matrices --json` and `vehicle export
+/// --format json` (docs/json.md, docs/schemas/vehicle.schema.json).
+pub(crate) const VEHICLE_SCHEMA: &str = "kane-vbi/vehicle/1";
+
+/// The vehicle JSON document: the library's exchange form with its `schema` first, the
+/// other keys in the library's order. Built here so that both subcommands write the same.
+#[derive(serde::Serialize)]
+struct VehicleDocument {
+    schema: &'static str,
+    #[serde(flatten)]
+    vehicle: kane_core::numeric::JsonVehicle,
+}
+
+/// The vehicle JSON document of `lv`, pretty-printed, without a final newline.
+pub(crate) fn vehicle_json(lv: &LinearVehicle) -> serde_json::Result<String> {
+    serde_json::to_string_pretty(&VehicleDocument {
+        schema: VEHICLE_SCHEMA,
+        vehicle: lv.to_json_value(),
+    })
+}
+
 /// Formats of `vbi vehicle equations`.
 #[derive(Copy, Clone, Debug, PartialEq, Eq, ValueEnum)]
 pub enum EquationFormat {
@@ -109,9 +130,8 @@ pub(crate) fn run(cmd: VehicleCommand) -> Result<(), CliError> {
         } => {
             let lv = load_linear_vehicle(&vehicle, static_loads)?;
             if json {
-                serde_json::to_writer_pretty(&mut out, &lv.to_json_value())
-                    .map_err(std::io::Error::from)?;
-                writeln!(out)?;
+                let text = vehicle_json(&lv).map_err(std::io::Error::from)?;
+                writeln!(out, "{text}")?;
             } else {
                 print_matrices(&mut out, &lv)?;
             }
@@ -196,8 +216,7 @@ fn export_vehicle(
             kane_core::export::matlab_script(lv).into_bytes(),
         )],
         ExportFormat::Json => {
-            let text = serde_json::to_string_pretty(&lv.to_json_value())
-                .map_err(|e| write_err(dir, std::io::Error::other(e)))?;
+            let text = vehicle_json(lv).map_err(|e| write_err(dir, std::io::Error::other(e)))?;
             vec![("vehicle.json".into(), (text + "\n").into_bytes())]
         }
     };

@@ -6,6 +6,7 @@
 mod cli_corpus;
 mod codegen;
 mod run_numerics;
+mod schemas;
 mod streams;
 mod sweep_trust;
 mod table3;

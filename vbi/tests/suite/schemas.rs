@@ -1,0 +1,149 @@
+//! Every JSON document the command line prints against its committed JSON Schema
+//! (docs/schemas/), and the schemas' refusal of documents that drift from them: a schema that
+//! accepted anything would pass the first half alone.
+
+use std::path::Path;
+use std::process::Command;
+
+use serde_json::{Value, json};
+
+fn vbi(args: &[&str]) -> Value {
+    let out = Command::new(env!("CARGO_BIN_EXE_vbi"))
+        .args(args)
+        .output()
+        .expect("vbi runs");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "vbi {args:?}: {err}");
+    serde_json::from_slice(&out.stdout).expect("stdout is one JSON document")
+}
+
+fn schema(name: &str) -> Value {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../docs/schemas")
+        .join(name);
+    let text = std::fs::read_to_string(&path).expect("the schema file exists");
+    let schema: Value = serde_json::from_str(&text).expect("the schema is JSON");
+    assert!(
+        jsonschema::meta::is_valid(&schema),
+        "{name} is not a valid JSON Schema"
+    );
+    schema
+}
+
+/// The errors of `doc` against `schema`, one line each, empty when it conforms.
+fn errors(schema: &Value, doc: &Value) -> Vec<String> {
+    let v = jsonschema::validator_for(schema).expect("the schema compiles");
+    v.iter_errors(doc)
+        .map(|e| format!("{}: {e}", e.instance_path()))
+        .collect()
+}
+
+fn assert_conforms(schema: &Value, doc: &Value, what: &str) {
+    let e = errors(schema, doc);
+    assert!(e.is_empty(), "{what}:\n{}", e.join("\n"));
+}
+
+fn assert_refused(schema: &Value, doc: &Value, why: &str) {
+    assert!(
+        !errors(schema, doc).is_empty(),
+        "a document with {why} passed the schema"
+    );
+}
+
+#[test]
+fn run_json_conforms_to_its_schema_and_drift_is_refused() {
+    let s = schema("run.schema.json");
+    // A rough road (warnings and tyre extremes that move) on two spans (a VAF) at a speed
+    // the quarter car crosses in a fraction of a second.
+    let doc = vbi(&[
+        "run",
+        "--vehicle",
+        "quarter-car",
+        "--spans",
+        "2",
+        "--span-length-m",
+        "20",
+        "--roughness",
+        "C",
+        "--json",
+    ]);
+    assert_conforms(&s, &doc, "vbi run --json");
+    assert_eq!(doc["schema"], vbi_solver::crossing::scenario::RUN_SCHEMA);
+    assert_eq!(doc["spans"].as_array().unwrap().len(), 2);
+
+    let mut old_name = doc.clone();
+    let span = old_name["spans"][0].as_object_mut().unwrap();
+    let a = span.remove("max_abs_acceleration_ms2").unwrap();
+    span.insert("max_abs_acceleration".into(), a);
+    assert_refused(&s, &old_name, "the acceleration without its unit suffix");
+    let mut unmarked = doc.clone();
+    unmarked.as_object_mut().unwrap().remove("schema");
+    assert_refused(&s, &unmarked, "no `schema`");
+    let mut next = doc.clone();
+    next["schema"] = json!("kane-vbi/run/2");
+    assert_refused(&s, &next, "another schema's number");
+    let mut text = doc.clone();
+    text["vaf"] = json!("1.02");
+    assert_refused(&s, &text, "a number written as a string");
+    let mut field = doc.clone();
+    field["scenario"]["speed"] = field["scenario"]["speed_kmh"].take();
+    assert_refused(&s, &field, "a scenario field renamed");
+    let mut extra = doc.clone();
+    extra["step_check"]["halved"] = json!(true);
+    assert_refused(&s, &extra, "an undocumented key");
+}
+
+#[test]
+fn a_span_written_before_the_unit_suffix_still_reads_back() {
+    use vbi_solver::crossing::response::SpanResult;
+    let span = json!({
+        "index": 1, "daf": 1.1, "daf_deflection": 1.2, "max_total_moment_nm": 2.0e6,
+        "max_static_moment_nm": 1.8e6, "max_total_deflection_m": 0.02,
+        "max_static_deflection_m": 0.018, "max_abs_acceleration": 0.7
+    });
+    let old: SpanResult = serde_json::from_value(span).expect("the old name reads");
+    assert_eq!(old.max_abs_acceleration, 0.7);
+    // Written back, it carries the new name only.
+    let new = serde_json::to_value(&old).unwrap();
+    assert_eq!(new["max_abs_acceleration_ms2"], json!(0.7));
+    assert!(new.get("max_abs_acceleration").is_none());
+}
+
+#[test]
+fn vehicle_json_of_every_built_in_conforms_to_its_schema_and_drift_is_refused() {
+    let s = schema("vehicle.schema.json");
+    let names = vehicles::names();
+    assert!(!names.is_empty());
+    for name in &names {
+        let doc = vbi(&["vehicle", "matrices", name, "--json"]);
+        assert_conforms(&s, &doc, &format!("vbi vehicle matrices {name} --json"));
+        let n = doc["dofs"].as_array().unwrap().len();
+        assert_eq!(doc["mass"].as_array().unwrap().len(), n, "{name}");
+    }
+    // `vehicle export --format json` writes the same document.
+    let dir = std::env::temp_dir().join(format!("vbi-schemas-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let out = Command::new(env!("CARGO_BIN_EXE_vbi"))
+        .args(["vehicle", "export", "sa5", "--format", "json", "--out"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    let text = std::fs::read_to_string(dir.join("vehicle.json")).unwrap();
+    let exported: Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(exported, vbi(&["vehicle", "matrices", "sa5", "--json"]));
+    let _ = std::fs::remove_dir_all(&dir);
+
+    let mut unmarked = exported.clone();
+    unmarked.as_object_mut().unwrap().remove("schema");
+    assert_refused(&s, &unmarked, "no `schema`");
+    let mut text_entry = exported.clone();
+    text_entry["mass"][0][0] = json!("1000");
+    assert_refused(&s, &text_entry, "a matrix entry written as a string");
+    let mut no_load = exported.clone();
+    no_load["tyres"][0]
+        .as_object_mut()
+        .unwrap()
+        .remove("static_load_n");
+    assert_refused(&s, &no_load, "a tyre without its static load");
+}
