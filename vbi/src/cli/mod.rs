@@ -17,12 +17,31 @@ mod codegen;
 mod merge;
 mod reproduce;
 mod run;
+mod shell;
 mod sweep;
 mod vehicle;
 
+/// The top-level about text: what the tool does, not the crate's description.
+const ABOUT: &str = "Trucks crossing multi-span bridges: the dynamic amplification (DAF) of every \
+span's midspan moment and the viaduct amplification (VAF), with vehicle models derived by \
+Kane's method, hogged spans and ISO 8608 road roughness.";
+
+/// Examples shown after the options of `vbi --help`.
+const EXAMPLES: &str = "Examples:
+  vbi run                                        the default crossing (B-double, 15 x 28 m, 100 km/h)
+  vbi run --vehicle sa6 --spans 5 --speed-kmh 80 --roughness B
+  vbi run --scenario s.ron --json > run.json     the result as JSON (docs/json.md)
+  vbi vehicle list                               the built-in vehicles
+  vbi vehicle matrices b-double --json           M, C, K and the tyres as JSON
+  vbi sweep --speed-kmh 60:120:10 --spans 1,5,15 --out sweep.csv
+  vbi completions bash > ~/.local/share/bash-completion/completions/vbi
+  vbi man > vbi.1
+
+Exit codes: 0 success, 1 an output could not be written, 2 bad input, 3 numerical failure.";
+
 /// Vehicle-bridge interaction by Kane's method.
 #[derive(Debug, Parser)]
-#[command(name = "vbi", version, about)]
+#[command(name = "vbi", version, about = ABOUT, after_help = EXAMPLES)]
 pub struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -58,6 +77,10 @@ enum Command {
     Merge(merge::MergeArgs),
     /// Reproduce the paper's table and figures: data, PNG/SVG plots and a report.
     Reproduce(reproduce::ReproduceArgs),
+    /// Print a shell completion script: bash, zsh or fish.
+    Completions(shell::CompletionsArgs),
+    /// Print the manual page, vbi(1), in roff: `vbi man > vbi.1`.
+    Man,
 }
 
 /// Errors of the command line, each with its exit code. The library's errors are carried as
@@ -196,5 +219,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Sweep(args) => sweep::run(*args),
         Command::Merge(args) => merge::run(args),
         Command::Reproduce(args) => reproduce::run(args),
+        Command::Completions(args) => shell::completions(&args),
+        Command::Man => shell::man(),
     }
 }

@@ -20,6 +20,7 @@ use crate::progress::CrossingProgress;
 /// Arguments of `vbi run`. Without options: the embedded default scenario (B-double, 15 spans
 /// of 28 m, 100 km/h, hog L/400, smooth road).
 #[derive(Debug, Args)]
+#[command(after_help = run_help())]
 pub struct RunArgs {
     /// Scenario file (RON); command-line options override its fields.
     #[arg(long, value_name = "FILE.ron")]
@@ -72,6 +73,33 @@ pub struct RunArgs {
     /// Write time histories to this CSV file.
     #[arg(long, value_name = "FILE.csv")]
     history: Option<PathBuf>,
+}
+
+/// The end of `vbi run --help`: the defaults an option replaces, read from the embedded
+/// scenario itself so the help cannot drift from it, and examples.
+fn run_help() -> String {
+    let d = Scenario::default();
+    format!(
+        "Defaults (the embedded scenario; a --scenario file's fields replace them):
+  --vehicle {} --spans {} --span-length-m {} --speed-kmh {} --hog-mm L/400
+  --roughness none --roughness-joints continuous --seed {} --damping-ratio {} --modes {}
+  --static-loads the vehicle's own --static exact
+  bridge: {} kg/m, EI {} N m^2 (a scenario file sets them)
+
+Examples:
+  vbi run --vehicle sa6 --spans 5 --speed-kmh 80
+  vbi run --roughness B --seed 7 --history h.csv
+  vbi run --scenario s.ron --json > run.json",
+        d.vehicle,
+        d.spans,
+        Sig(d.span_length_m),
+        Sig(d.speed_kmh),
+        d.seed,
+        Sig(d.damping_ratio),
+        d.modes,
+        Sig(d.mass_per_length_kg_m),
+        Sig(d.flexural_rigidity_nm2),
+    )
 }
 
 /// A road surface on the command line: `none` or an ISO 8608 class (parsed by the library).

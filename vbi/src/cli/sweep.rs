@@ -17,9 +17,19 @@ use vbi_solver::study::sweep::{
 };
 use vbi_solver::study::{Study, parse_axis, parse_roughness_axis};
 
+/// The end of `vbi sweep --help`: the RANGE syntax and examples.
+const SWEEP_HELP: &str = "A RANGE is START:STOP:STEP (both ends included: 60:120:20 is 60, 80, \
+100, 120), a comma list a,b,c, or one value.
+
+Examples:
+  vbi sweep --speed-kmh 60:120:10 --spans 1,5,15 --out sweep.csv
+  vbi sweep --study study.ron --out big.csv --shard 1/4    # then vbi merge
+  vbi sweep --vehicle b-double,sa6 --roughness none,B,C --realizations 20 --out mc.csv";
+
 /// Arguments of `vbi sweep`. Axis options take the names of `vbi run` with values
 /// `START:STOP:STEP`, `a,b,c` or one value; command-line axes replace the study file's.
 #[derive(Debug, Args)]
+#[command(after_help = SWEEP_HELP)]
 pub struct SweepArgs {
     /// Study file (RON: `base` scenario and axes); see docs/studies.md.
     #[arg(long, value_name = "FILE.ron")]
