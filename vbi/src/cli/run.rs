@@ -8,6 +8,7 @@ use kane_core::StaticLoads;
 
 use kane_core::digits::Sig;
 use vbi_solver::bridge::profile::{IsoClass, RoughnessJoints, parse_surface};
+use vbi_solver::bridge::span::Damping;
 use vbi_solver::crossing::history::{HistoryCsv, Layout, Observer, Sample};
 use vbi_solver::crossing::response::StaticMethod;
 use vbi_solver::crossing::scenario::{RunError, Scenario, ScenarioRun};
@@ -73,6 +74,100 @@ pub struct RunArgs {
     /// Write time histories to this CSV file.
     #[arg(long, value_name = "FILE.csv")]
     history: Option<PathBuf>,
+}
+
+/// The header of the text output: what a bridge engineer needs to read the table (the
+/// vehicle and its gross weight, the spans, the bridge's properties and first frequency, the
+/// damping in percent, the road, the step), in words rather than the scenario's enum names.
+fn print_header(
+    out: &mut impl Write,
+    s: &Scenario,
+    dt: f64,
+    tyres: &[vbi_solver::crossing::response::TyreForces],
+) -> Result<(), CliError> {
+    let lengths = s.lengths();
+    let spans = match lengths.as_slice() {
+        [l] => format!("1 span of {} m", Sig(*l)),
+        [l, rest @ ..] if rest.iter().all(|x| x == l) => {
+            format!("{} spans of {} m", lengths.len(), Sig(*l))
+        }
+        _ => format!(
+            "{} spans of {} m",
+            lengths.len(),
+            lengths
+                .iter()
+                .map(|l| Sig(*l).to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    };
+    let gross_n: f64 = tyres.iter().map(|t| t.static_load_n).sum();
+    writeln!(
+        out,
+        "# {}, gross weight {} kN ({} t), at {} km/h over {spans}; hog {}; roughness {}",
+        s.vehicle,
+        Sig(gross_n / 1e3),
+        // The models' gravity, 9.81 m/s^2.
+        Sig(gross_n / 9.81 / 1e3),
+        Sig(s.speed_kmh),
+        match (&s.hog_csv, s.hog_mm) {
+            (Some(p), _) => format!("table `{}`", p.display()),
+            (None, Some(h)) => format!("{} mm at midspan", Sig(h)),
+            (None, None) => "L/400 at midspan".to_string(),
+        },
+        s.roughness
+            .map_or("none (smooth road)".to_string(), |c| format!(
+                "ISO 8608 class {c:?} (seed {}, {})",
+                s.seed,
+                match s.roughness_joints {
+                    RoughnessJoints::Continuous => "one road continuous across the joints",
+                    RoughnessJoints::Independent => "a new realization on every span",
+                }
+            )),
+    )?;
+    let first = s.viaduct()?.span_models.into_iter().next();
+    let (f1, zeta1) = first.map_or((f64::NAN, f64::NAN), |m| {
+        (
+            m.frequency_hz(1),
+            m.zeta.first().copied().unwrap_or(f64::NAN),
+        )
+    });
+    let damping = match &s.damping {
+        None => format!(
+            "{} % of critical in every mode",
+            Sig(s.damping_ratio * 100.0)
+        ),
+        Some(Damping::Ratio(z)) => format!("{} % of critical in every mode", Sig(z * 100.0)),
+        Some(Damping::PerMode(_)) => {
+            format!("per mode, {} % of critical in mode 1", Sig(zeta1 * 100.0))
+        }
+        Some(Damping::Rayleigh { .. }) => {
+            format!("Rayleigh, {} % of critical in mode 1", Sig(zeta1 * 100.0))
+        }
+    };
+    writeln!(
+        out,
+        "# bridge: EI {} N m^2, {} kg/m, first frequency {} Hz (span 1), damping {damping}, \
+         {} modes per span",
+        Sig(s.flexural_rigidity_nm2),
+        Sig(s.mass_per_length_kg_m),
+        Sig(f1),
+        s.modes,
+    )?;
+    writeln!(
+        out,
+        "# static wheel loads {}; static response {}; time step {:.3e} s",
+        match s.resolved_static_loads()? {
+            StaticLoads::Given => "given (the model's axle loads)",
+            StaticLoads::Equilibrium => "from the vehicle's static equilibrium",
+        },
+        match s.static_method {
+            StaticMethod::Exact => "exact (influence lines, mode acceleration)",
+            StaticMethod::Modal => "modal (mode displacement)",
+        },
+        dt,
+    )?;
+    Ok(())
 }
 
 /// The end of `vbi run --help`: the defaults an option replaces, read from the embedded
@@ -336,33 +431,7 @@ fn run_and_print(args: &RunArgs) -> Result<(), CliError> {
             serde_json::to_string_pretty(&result.to_json()).map_err(std::io::Error::other)?;
         writeln!(out, "{text}")?;
     } else {
-        writeln!(
-            out,
-            "# {} over {} span(s) at {} km/h, hog {}, roughness {}, damping {}, {} modes, dt {:.3e} s, static {:?}, loads {:?}",
-            s.vehicle,
-            s.lengths().len(),
-            s.speed_kmh,
-            match (&s.hog_csv, s.hog_mm) {
-                (Some(p), _) => format!("table `{}`", p.display()),
-                (None, Some(h)) => format!("{} mm", Sig(h)),
-                (None, None) => "L/400".to_string(),
-            },
-            s.roughness.map_or("none".to_string(), |c| format!(
-                "{c:?} (seed {}, {} across joints)",
-                s.seed,
-                match s.roughness_joints {
-                    RoughnessJoints::Continuous => "continuous",
-                    RoughnessJoints::Independent => "independent",
-                }
-            )),
-            s.damping
-                .as_ref()
-                .map_or(format!("{}", s.damping_ratio), |d| format!("{d:?}")),
-            s.modes,
-            main.dt,
-            s.static_method,
-            s.resolved_static_loads()?,
-        )?;
+        print_header(&mut out, s, main.dt, &main.tyres)?;
         writeln!(
             out,
             "# step check: largest DAF change {} against dt {:.3e} s ({}, tolerance {}{})",
@@ -379,6 +448,11 @@ fn run_and_print(args: &RunArgs) -> Result<(), CliError> {
                 n => format!(", default step halved {n} times"),
             }
         )?;
+        writeln!(
+            out,
+            "# DAF: largest total / largest static midspan moment (DAF_defl: the same for the \
+             downward midspan deflection), each span"
+        )?;
         writeln!(out, "span  DAF     DAF_defl  M_total_kNm  M_static_kNm")?;
         for r in &main.span_results {
             writeln!(
@@ -391,7 +465,11 @@ fn run_and_print(args: &RunArgs) -> Result<(), CliError> {
                 r.max_static_moment_nm / 1e3
             )?;
         }
-        writeln!(out, "single-span DAF {single:.4}; VAF {vaf:.4}")?;
+        writeln!(
+            out,
+            "single-span DAF {single:.4} (the first span alone, crossed the same way); \
+             VAF {vaf:.4} (the largest span DAF / the single-span DAF)"
+        )?;
         writeln!(out, "tyre  axle          F_min_kN  F_max_kN  lift-off")?;
         for (i, t) in main.tyres.iter().enumerate() {
             writeln!(

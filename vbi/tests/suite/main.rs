@@ -6,7 +6,9 @@
 mod cli_corpus;
 mod codegen;
 mod run_numerics;
+mod run_text;
 mod schemas;
+mod shell;
 mod streams;
 mod sweep_trust;
 mod table3;

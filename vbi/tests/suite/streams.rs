@@ -45,6 +45,9 @@ const DATA_COMMANDS: &[&[&str]] = &[
     &["vehicle", "frequencies", "sa5"],
     &["vehicle", "equations", "quarter-car"],
     &["vehicle", "check", "sa5"],
+    &["completions", "bash"],
+    &["completions", "fish"],
+    &["man"],
     &[
         "run",
         "--vehicle",

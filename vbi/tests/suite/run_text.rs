@@ -1,0 +1,97 @@
+//! The text output of `vbi run` states what a bridge engineer reads it with, and the numbers
+//! it states agree with independent sources: the first frequency with the closed form of a
+//! simply-supported beam, the gross weight with the static loads `vbi vehicle matrices
+//! --json` reports, the damping with the scenario's ratio.
+
+use std::process::Command;
+
+fn vbi(args: &[&str]) -> String {
+    let out = Command::new(env!("CARGO_BIN_EXE_vbi"))
+        .args(args)
+        .output()
+        .expect("vbi runs");
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "vbi {args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout).expect("UTF-8")
+}
+
+/// The number written just after `before` in `text`.
+fn number_after(text: &str, before: &str) -> f64 {
+    let rest = &text[text
+        .find(before)
+        .unwrap_or_else(|| panic!("no `{before}` in\n{text}"))
+        + before.len()..];
+    let word = rest.split_whitespace().next().unwrap();
+    word.parse()
+        .unwrap_or_else(|_| panic!("`{word}` after `{before}`"))
+}
+
+/// Numbers in the header carry 4 significant digits (`Sig`): a relative error up to 5e-4.
+fn close(got: f64, want: f64) -> bool {
+    (got - want).abs() <= 5e-4 * want.abs()
+}
+
+#[test]
+fn the_header_states_the_bridge_the_vehicle_and_the_factors_in_words() {
+    let (l, ei, mu, zeta) = (20.0_f64, 4.0e10_f64, 15000.0_f64, 0.02_f64);
+    let dir = std::env::temp_dir().join(format!("vbi-run-text-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("s.ron");
+    std::fs::write(
+        &file,
+        format!(
+            "(vehicle: \"sa5\", spans: 2, span_length_m: {l}, flexural_rigidity_nm2: {ei}, \
+             mass_per_length_kg_m: {mu}, damping_ratio: {zeta}, speed_kmh: 90)"
+        ),
+    )
+    .unwrap();
+    let text = vbi(&["run", "--scenario", file.to_str().unwrap()]);
+    let _ = std::fs::remove_dir_all(&dir);
+
+    // Euler-Bernoulli, simply supported: f1 = pi / (2 L^2) sqrt(EI / mu).
+    let f1 = std::f64::consts::PI / (2.0 * l * l) * (ei / mu).sqrt();
+    let got = number_after(&text, "first frequency ");
+    assert!(
+        close(got, f1),
+        "first frequency {got} Hz, closed form {f1} Hz"
+    );
+    let pct = number_after(&text, "damping ");
+    assert!(close(pct, zeta * 100.0), "damping {pct} %");
+    assert!(text.contains("% of critical in every mode"), "{text}");
+    assert!(text.contains("over 2 spans of 20 m"), "{text}");
+    assert!(text.contains("at 90 km/h"), "{text}");
+
+    // The gross weight: the sum of the static loads of the same vehicle, with the same
+    // static-load choice (the header names it), from the other front end.
+    let v: serde_json::Value =
+        serde_json::from_str(&vbi(&["vehicle", "matrices", "sa5", "--json"])).unwrap();
+    let sum_n: f64 = v["tyres"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|t| t["static_load_n"].as_f64().unwrap())
+        .sum();
+    let kn = number_after(&text, "gross weight ");
+    assert!(
+        close(kn, sum_n / 1e3),
+        "gross weight {kn} kN, tyres sum {sum_n} N"
+    );
+
+    // The factors and the moment are said in words, not enum names.
+    for words in [
+        "largest total / largest static midspan moment",
+        "single-span DAF",
+        "the first span alone",
+        "the largest span DAF / the single-span DAF",
+        "static wheel loads given",
+    ] {
+        assert!(text.contains(words), "no `{words}` in\n{text}");
+    }
+    for enum_name in ["Exact", "Given", "Continuous", "Ratio("] {
+        assert!(!text.contains(enum_name), "`{enum_name}` in\n{text}");
+    }
+}
