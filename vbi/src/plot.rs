@@ -133,18 +133,72 @@ fn edges(c: &[f64]) -> Vec<f64> {
 
 type DrawResult<DB> = Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
 
-fn heatmap<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, h: &Heatmap) -> DrawResult<DB> {
-    let (zmin, zmax) =
-        h.z.iter()
+/// The colour range of every heatmap of a figure: one range for all the heatmaps whose
+/// colour bars have the same label, so that one colour means one value across the panels
+/// that are compared (a range per panel would make a DAF of 1.05 look alike in two panels).
+fn colour_ranges(panels: &[Panel]) -> Vec<(f64, f64)> {
+    let range = |label: &str| {
+        let (lo, hi) = panels
+            .iter()
+            .filter_map(|p| match p {
+                Panel::Heatmap(h) if h.z_label == label => Some(h.z.iter()),
+                _ => None,
+            })
+            .flatten()
             .filter(|z| z.is_finite())
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &z| {
                 (a.min(z), b.max(z))
             });
-    let (zmin, zmax) = if zmin < zmax {
-        (zmin, zmax)
-    } else {
-        (zmin - 0.5, zmin + 0.5)
+        if lo < hi {
+            (lo, hi)
+        } else if lo.is_finite() {
+            (lo - 0.5, lo + 0.5)
+        } else {
+            (0.0, 1.0)
+        }
     };
+    panels
+        .iter()
+        .map(|p| match p {
+            Panel::Heatmap(h) => range(&h.z_label),
+            Panel::Lines(_) => (0.0, 1.0),
+        })
+        .collect()
+}
+
+/// Whether every value is a whole number: an axis of counts (spans, modes) is then labelled
+/// with integers only, never `2.5` spans.
+fn whole_numbers(values: impl IntoIterator<Item = f64>) -> bool {
+    values
+        .into_iter()
+        .all(|v| !v.is_finite() || (v.fract() == 0.0 && v.abs() < 1e15))
+}
+
+/// A tick label on an axis of whole numbers: the integers, and nothing between them.
+fn integer_tick(v: &f64) -> String {
+    let r = v.round();
+    if (v - r).abs() < 1e-9 * r.abs().max(1.0) {
+        format!("{r:.0}")
+    } else {
+        String::new()
+    }
+}
+
+/// The fraction of a line panel's height its legend takes (a row per series and a margin),
+/// reserved above the curves so that the legend, drawn in the upper right, hides none.
+fn legend_headroom(series: usize, plot_height_px: u32) -> f64 {
+    if series < 2 {
+        return 0.0;
+    }
+    let legend = 18.0 * series as f64 + 14.0;
+    (legend / (plot_height_px as f64).max(1.0)).min(0.6)
+}
+
+fn heatmap<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    h: &Heatmap,
+    (zmin, zmax): (f64, f64),
+) -> DrawResult<DB> {
     let (w, _) = area.dim_in_pixel();
     let (main, bar) = area.split_horizontally(w.saturating_sub(90));
     let ex = edges(&h.xs);
@@ -155,9 +209,18 @@ fn heatmap<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, h: &Heatmap) -> Dr
         .x_label_area_size(40)
         .y_label_area_size(55)
         .build_cartesian_2d(ex[0]..ex[ex.len() - 1], ey[0]..ey[ey.len() - 1])?;
-    chart
-        .configure_mesh()
-        .disable_mesh()
+    let (wx, wy) = (
+        whole_numbers(h.xs.iter().copied()),
+        whole_numbers(h.ys.iter().copied()),
+    );
+    let mut mesh = chart.configure_mesh();
+    if wx {
+        mesh.x_label_formatter(&integer_tick);
+    }
+    if wy {
+        mesh.y_label_formatter(&integer_tick);
+    }
+    mesh.disable_mesh()
         .x_desc(&h.x_label)
         .y_desc(&h.y_label)
         .label_style(("sans-serif", 13))
@@ -224,15 +287,24 @@ fn lines<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, l: &Lines) -> DrawRe
         (y0, y1) = (y0 - 0.01, y0 + 0.01);
     }
     let pad = 0.05 * (y1 - y0);
+    // The plot's height less the caption, the x labels and the margins.
+    let plot_h = area.dim_in_pixel().1.saturating_sub(40 + 30 + 16);
+    let room = legend_headroom(l.series.len(), plot_h);
+    // Headroom `room` of the plot's height above the highest curve: the y range grows by
+    // room / (1 - room) of itself.
+    let top = y1 + pad + (y1 - y0 + 2.0 * pad) * room / (1.0 - room);
     let mut chart = ChartBuilder::on(area)
         .caption(&l.title, ("sans-serif", 18))
         .margin(8)
         .x_label_area_size(40)
         .y_label_area_size(55)
-        .build_cartesian_2d(x0..x1, (y0 - pad)..(y1 + pad))?;
-    chart
-        .configure_mesh()
-        .x_desc(&l.x_label)
+        .build_cartesian_2d(x0..x1, (y0 - pad)..top)?;
+    let wx = whole_numbers(l.series.iter().flat_map(|s| s.1.iter().map(|p| p.0)));
+    let mut mesh = chart.configure_mesh();
+    if wx {
+        mesh.x_label_formatter(&integer_tick);
+    }
+    mesh.x_desc(&l.x_label)
         .y_desc(&l.y_label)
         .label_style(("sans-serif", 13))
         .axis_desc_style(("sans-serif", 14))
@@ -248,6 +320,7 @@ fn lines<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, l: &Lines) -> DrawRe
     if l.series.len() > 1 {
         chart
             .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK)
             .label_font(("sans-serif", 12))
@@ -264,9 +337,10 @@ fn draw<DB: DrawingBackend>(
     root.fill(&WHITE)?;
     let rows = panels.len().div_ceil(cols.max(1));
     let areas = root.split_evenly((rows, cols.max(1)));
-    for (p, a) in panels.iter().zip(areas.iter()) {
+    let ranges = colour_ranges(panels);
+    for ((p, a), range) in panels.iter().zip(areas.iter()).zip(ranges) {
         match p {
-            Panel::Heatmap(h) => heatmap(a, h)?,
+            Panel::Heatmap(h) => heatmap(a, h, range)?,
             Panel::Lines(l) => lines(a, l)?,
         }
     }
@@ -344,6 +418,51 @@ mod tests {
             y_label: "y".into(),
             series: vec![("s".into(), vec![(0.0, 1.0), (1.0, 2.0)])],
         })
+    }
+
+    fn heat(z_label: &str, z: Vec<f64>) -> Panel {
+        Panel::Heatmap(Heatmap {
+            title: "h".into(),
+            x_label: "x".into(),
+            y_label: "y".into(),
+            z_label: z_label.into(),
+            xs: vec![1.0, 2.0],
+            ys: vec![0.5],
+            z,
+        })
+    }
+
+    #[test]
+    fn compared_heatmaps_share_one_colour_range_and_others_keep_their_own() {
+        let panels = [
+            heat("DAF", vec![1.0, 1.1]),
+            heat("DAF", vec![1.05, 1.3]),
+            panel(),
+            heat("VAF", vec![0.9, f64::NAN]),
+        ];
+        let r = colour_ranges(&panels);
+        assert_eq!(r[0], (1.0, 1.3));
+        assert_eq!(r[1], (1.0, 1.3));
+        // A single finite value is widened to a range, NaN left out.
+        assert_eq!(r[3], (0.4, 1.4));
+    }
+
+    #[test]
+    fn an_axis_of_counts_is_labelled_with_integers_only() {
+        assert!(whole_numbers([1.0, 5.0, 15.0]));
+        assert!(!whole_numbers([20.0, 27.5]));
+        assert_eq!(integer_tick(&5.0), "5");
+        assert_eq!(integer_tick(&2.5), "");
+        assert_eq!(integer_tick(&3.0000000001), "3");
+        assert_eq!(integer_tick(&-2.0), "-2");
+    }
+
+    #[test]
+    fn the_legend_has_room_above_the_curves() {
+        assert_eq!(legend_headroom(1, 300), 0.0);
+        // Three rows of 18 px and a 14 px margin in a 340 px plot: 68 / 340.
+        assert!((legend_headroom(3, 340) - 0.2).abs() < 1e-12);
+        assert_eq!(legend_headroom(40, 100), 0.6);
     }
 
     #[test]
