@@ -6,6 +6,9 @@
 mod cli_corpus;
 mod codegen;
 mod run_numerics;
+mod run_text;
+mod schemas;
+mod shell;
 mod streams;
 mod support;
 mod sweep_trust;

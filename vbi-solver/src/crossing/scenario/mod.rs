@@ -27,7 +27,9 @@ use crate::vehicle::{self, VehicleError};
 mod run;
 mod validate;
 
-pub use run::{MAX_STEP_HALVINGS, RunError, STEP_CHECK_TOLERANCE, ScenarioRun, StepCheck};
+pub use run::{
+    MAX_STEP_HALVINGS, RUN_SCHEMA, RunError, STEP_CHECK_TOLERANCE, ScenarioRun, StepCheck,
+};
 pub use validate::{
     FLEXURAL_RIGIDITY_NM2, MASS_PER_LENGTH_KG_M, MAX_MODES, MAX_ROAD_M, MAX_SPANS, MAX_SPEED_KMH,
     SPAN_LENGTH_M,
