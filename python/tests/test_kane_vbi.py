@@ -135,9 +135,9 @@ def test_step_loop_reproduces_the_run_s_daf():
         assert math.isclose(peak[k] / static[k, 0], span["daf"], rel_tol=RTOL)
 
 
-def cli_error(*args):
-    """The command line's message without its `error: ` prefix."""
-    text = vbi(*args, code=2)
+def cli_error(*args, code=2):
+    """The command line's message without its `error: ` prefix (its exit code `code`)."""
+    text = vbi(*args, code=code)
     assert text.startswith("error: "), text
     return text[len("error: "):].rstrip("\n")
 
@@ -201,3 +201,14 @@ def test_sweep_rows_equal_the_command_line_s(tmp_path):
         tmp_path / "py.csv")
     assert report["resumed"] == 4 and report["computed"] == 0
     assert_same(again, rows)
+
+
+def test_an_output_that_cannot_be_written_is_an_output_error(tmp_path):
+    study = tmp_path / "study.ron"
+    study.write_text(STUDY)
+    for out in (tmp_path, tmp_path / "no-such-dir" / "x.csv"):
+        with pytest.raises(kane_vbi.OutputError) as e:
+            kane_vbi.sweep(study, out)
+        assert str(e.value) == cli_error("sweep", "--study", study, "--out", out, "--quiet",
+                                         code=1)
+        assert isinstance(e.value, OSError)

@@ -1,0 +1,25 @@
+"""The walk-through of docs/python.md runs: its Python blocks, in order, in one namespace (as a
+notebook would), in a directory of their own for the files they write."""
+
+import pathlib
+import re
+import warnings
+
+DOC = pathlib.Path(__file__).resolve().parents[2] / "docs" / "python.md"
+
+
+def test_the_walk_through_runs(tmp_path, monkeypatch):
+    blocks = re.findall(r"```python\n(.*?)```", DOC.read_text(), flags=re.S)
+    assert len(blocks) >= 5, "the walk-through's blocks were not found"
+    monkeypatch.chdir(tmp_path)
+    namespace = {}
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        for i, code in enumerate(blocks):
+            exec(compile(code, f"{DOC.name} block {i + 1}", "exec"), namespace)
+    # What the blocks claim in their comments, checked on what they computed.
+    r, h = namespace["r"], namespace["h"]
+    assert abs(h["moment_nm"][0].max() / r["spans"][0]["max_static_moment_nm"]
+               - r["spans"][0]["daf"]) <= 1e-12 * r["spans"][0]["daf"]
+    assert len(namespace["rows"]) == 3 and (tmp_path / "speeds.csv").is_file()
+    assert namespace["v"]["dofs"][:3] == ["tractor.z", "tractor.pitch", "lead_trailer.pitch"]
