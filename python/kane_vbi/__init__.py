@@ -31,7 +31,10 @@ __all__ = [
 def _source(value, what):
     """A dict as JSON text, or a path to a RON file: the keywords of the Rust side."""
     if isinstance(value, dict):
-        return {"json": json.dumps(value, allow_nan=False)}
+        try:
+            return {"json": json.dumps(value, allow_nan=False)}
+        except (TypeError, ValueError) as e:  # NaN, infinity, a value JSON has no form for
+            raise InputError(f"{what}: {e}") from None
     if isinstance(value, (str, os.PathLike)):
         return {"path": os.fspath(value)}
     raise TypeError(f"{what} must be a dict of its fields or a path to a RON file, "
@@ -106,7 +109,7 @@ def sweep(study, out, threads=None, keep_going=False):
                                         keep_going=keep_going, **_source(study, "study")))
     with open(out, newline="") as f:
         rows = [{k: _number(v) for k, v in row.items()}
-                for row in csv.DictReader(line for line in f if not line.startswith("#"))]
+                for row in csv.DictReader(f)]
     return rows, report
 
 

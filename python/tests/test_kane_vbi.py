@@ -171,6 +171,8 @@ def test_a_dict_is_refused_as_its_ron_would_be():
         kane_vbi.run({"vehicle": "rigid-2", "spanz": 3})
     with pytest.raises(kane_vbi.InputError, match=r"field `spans`: invalid type"):
         kane_vbi.run({"spans": "three"})
+    with pytest.raises(kane_vbi.InputError, match=r"scenario: Out of range float values"):
+        kane_vbi.run({"vehicle": "rigid-2", "speed_kmh": float("nan")})
     with pytest.raises(kane_vbi.InputError, match=r"static_loads"):
         kane_vbi.vehicle_matrices("rigid-2", static_loads="heavy")
 
