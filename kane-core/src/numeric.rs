@@ -172,6 +172,18 @@ impl LinearVehicle {
     /// The documented JSON exchange form (see `docs/json.md`): `dofs`, `mass`, `damping`,
     /// `stiffness` as row-major arrays of arrays, and `tyres`.
     pub fn to_json_value(&self) -> JsonVehicle {
+        self.exchange_form()
+    }
+
+    /// The vehicle document: [`LinearVehicle::to_json_value`] with its `schema`.
+    pub fn to_json_document(&self) -> VehicleDocument {
+        VehicleDocument {
+            schema: VEHICLE_SCHEMA,
+            vehicle: self.exchange_form(),
+        }
+    }
+
+    fn exchange_form(&self) -> JsonVehicle {
         let rows = |m: &DMatrix<f64>| -> Vec<Vec<f64>> {
             (0..m.nrows())
                 .map(|r| (0..m.ncols()).map(|c| m[(r, c)]).collect())
@@ -186,6 +198,23 @@ impl LinearVehicle {
             tyres: self.tyres.clone(),
         }
     }
+}
+
+/// The `schema` of the vehicle document ([`LinearVehicle::to_json_document`]; docs/json.md,
+/// docs/schemas/vehicle.schema.json): its number changes when a key is removed, renamed or
+/// changes meaning.
+pub const VEHICLE_SCHEMA: &str = "kane-vbi/vehicle/1";
+
+/// The vehicle JSON document that every front end writes (`vbi vehicle matrices --json`,
+/// `vbi vehicle export --format json`, the Python package): the exchange form with its
+/// `schema` first.
+#[derive(Clone, Debug, Serialize)]
+pub struct VehicleDocument {
+    /// [`VEHICLE_SCHEMA`].
+    pub schema: &'static str,
+    /// The exchange form.
+    #[serde(flatten)]
+    pub vehicle: JsonVehicle,
 }
 
 /// Serializable exchange form of a [`LinearVehicle`] (row-major nested arrays).

@@ -1,8 +1,10 @@
 //! `kane_vbi._core`: the library's calls for Python. Documents cross as the JSON text that the
-//! command line prints (`ScenarioRun::to_json`, `LinearVehicle::to_json_value`), so a Python
+//! command line prints (`ScenarioRun::to_json`, `LinearVehicle::to_json_document`), so a Python
 //! caller reads exactly what `vbi ... --json` writes; the `kane_vbi` package around this module
 //! turns them into dicts and numpy arrays. Errors become Python exceptions of the command
 //! line's three kinds (its exit codes 2, 3 and 1) carrying its message, causes joined.
+
+#![forbid(unsafe_code)]
 
 use std::path::{Path, PathBuf};
 
@@ -156,7 +158,7 @@ fn vehicle_matrices(py: Python<'_>, spec: &str, static_loads: Option<&str>) -> P
     let lv = py
         .detach(|| vbi_solver::vehicle::linear(spec, loads))
         .map_err(|e| raise(Kind::Input, &e))?;
-    serde_json::to_string(&lv.to_json_value()).map_err(|e| OutputError::new_err(e.to_string()))
+    serde_json::to_string(&lv.to_json_document()).map_err(|e| OutputError::new_err(e.to_string()))
 }
 
 /// Time histories in memory: time, then per span moment, deflection and acceleration, per
@@ -245,17 +247,25 @@ fn run_sweep(
     .to_string())
 }
 
+self_cell::self_cell!(
+    /// A coupled system and the stepper that borrows it, owned together (a Python object
+    /// cannot hold a borrow): `self_cell` keeps the system in place for as long as the stepper
+    /// lives, without `unsafe` here.
+    struct SteppedSystem {
+        owner: CoupledSystem,
+        #[covariant]
+        dependent: FastStepper,
+    }
+);
+
 /// A scenario's coupled system and a Newmark stepper over it, for a loop of the caller's own:
 /// one `step()` at a time, the state read between steps.
 #[pyclass(unsendable)]
 struct Crossing {
-    // Declared before `system`, so dropped before the system it borrows.
-    stepper: FastStepper<'static>,
+    cell: SteppedSystem,
     probes: MidspanProbes,
     static_method: StaticMethod,
     steps: usize,
-    // Boxed: the stepper holds a reference to it, which must not move.
-    system: Box<CoupledSystem>,
 }
 
 #[pymethods]
@@ -264,30 +274,29 @@ impl Crossing {
     #[pyo3(signature = (json=None, path=None))]
     fn new(json: Option<&str>, path: Option<&str>) -> PyResult<Crossing> {
         let s = scenario(json, path)?;
-        let system = Box::new(s.system().map_err(|e| raise(Kind::Input, &e))?);
-        // SAFETY: the system lives on the heap in `system`, which is never replaced or moved
-        // out, and is dropped after `stepper` (field order), so the reference outlives its use.
-        let sys: &'static CoupledSystem = unsafe { &*std::ptr::from_ref(system.as_ref()) };
+        let system = s.system().map_err(|e| raise(Kind::Input, &e))?;
         let nm = Newmark {
             beta: s.beta,
             gamma: s.gamma,
         };
-        let dt = s.dt_s.unwrap_or_else(|| default_dt(sys));
-        check_parameters(sys, &nm, dt).map_err(|e| integration_error(&e))?;
-        let stepper = FastStepper::new(sys, nm, dt).map_err(|e| integration_error(&e))?;
+        let dt = s.dt_s.unwrap_or_else(|| default_dt(&system));
+        check_parameters(&system, &nm, dt).map_err(|e| integration_error(&e))?;
+        let probes = MidspanProbes::new(&system, s.static_method);
+        let steps = (system.duration() / dt).ceil() as usize;
+        let cell = SteppedSystem::try_new(system, |sys| FastStepper::new(sys, nm, dt))
+            .map_err(|e| integration_error(&e))?;
         Ok(Crossing {
-            stepper,
-            probes: MidspanProbes::new(sys, s.static_method),
+            cell,
+            probes,
             static_method: s.static_method,
-            steps: (sys.duration() / dt).ceil() as usize,
-            system,
+            steps,
         })
     }
 
     /// Time step, s.
     #[getter]
     fn dt(&self) -> f64 {
-        self.stepper.dt()
+        self.cell.borrow_dependent().dt()
     }
 
     /// Steps from the start until the last tyre has left the viaduct.
@@ -299,13 +308,14 @@ impl Crossing {
     /// Vehicle DOF names (the first entries of `u`, `v`, `a`).
     #[getter]
     fn dofs(&self) -> Vec<String> {
-        self.system.vehicle.dofs.clone()
+        self.cell.borrow_owner().vehicle.dofs.clone()
     }
 
     /// Tyre (axle) names, front to rear.
     #[getter]
     fn tyres(&self) -> Vec<String> {
-        self.system
+        self.cell
+            .borrow_owner()
             .vehicle
             .tyres
             .iter()
@@ -316,20 +326,22 @@ impl Crossing {
     /// Number of spans.
     #[getter]
     fn spans(&self) -> usize {
-        self.system.viaduct.len()
+        self.cell.borrow_owner().viaduct.len()
     }
 
     /// Advance one time step.
     fn step(&mut self) -> PyResult<()> {
-        self.stepper.step().map_err(|e| integration_error(&e))
+        self.cell
+            .with_dependent_mut(|_, stepper| stepper.step())
+            .map_err(|e| integration_error(&e))
     }
 
     /// The state now: time, step, `u`, `v`, `a` (vehicle DOFs then modal coordinates of every
     /// span), tyre forces and positions, which spans are active, and the midspan moment,
     /// deflection and acceleration of every span (zero on a span not yet reached).
     fn state<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
-        let st = self.stepper.state();
-        let ns = self.system.viaduct.len();
+        let st = self.cell.borrow_dependent().state();
+        let ns = self.cell.borrow_owner().viaduct.len();
         let mid: Vec<_> = (0..ns)
             .map(|k| {
                 if st.span_active[k] {
@@ -369,8 +381,8 @@ impl Crossing {
     /// The largest static midspan moment (N m) and deflection (m) of every span as the vehicle
     /// crosses it: the denominators of its DAFs.
     fn static_peaks(&self) -> Vec<(f64, f64)> {
-        (0..self.system.viaduct.len())
-            .map(|k| static_peaks(&self.system, k, self.static_method))
+        (0..self.cell.borrow_owner().viaduct.len())
+            .map(|k| static_peaks(self.cell.borrow_owner(), k, self.static_method))
             .collect()
     }
 }

@@ -8,25 +8,10 @@ use kane_core::numeric::LinearVehicle;
 
 use super::{CliError, load_linear_vehicle, load_vehicle};
 
-/// The `schema` of the vehicle document of `vehicle matrices --json` and `vehicle export
-/// --format json` (docs/json.md, docs/schemas/vehicle.schema.json).
-pub(crate) const VEHICLE_SCHEMA: &str = "kane-vbi/vehicle/1";
-
-/// The vehicle JSON document: the library's exchange form with its `schema` first, the
-/// other keys in the library's order. Built here so that both subcommands write the same.
-#[derive(serde::Serialize)]
-struct VehicleDocument {
-    schema: &'static str,
-    #[serde(flatten)]
-    vehicle: kane_core::numeric::JsonVehicle,
-}
-
-/// The vehicle JSON document of `lv`, pretty-printed, without a final newline.
+/// The vehicle JSON document of `lv` ([`LinearVehicle::to_json_document`]), pretty-printed,
+/// without a final newline.
 pub(crate) fn vehicle_json(lv: &LinearVehicle) -> serde_json::Result<String> {
-    serde_json::to_string_pretty(&VehicleDocument {
-        schema: VEHICLE_SCHEMA,
-        vehicle: lv.to_json_value(),
-    })
+    serde_json::to_string_pretty(&lv.to_json_document())
 }
 
 /// Formats of `vbi vehicle equations`.
