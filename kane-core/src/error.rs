@@ -1,4 +1,4 @@
-//! The crate's error types, in a leaf module (it names only [`crate::problem`]) so that every
+//! The crate's error types, in a leaf module (it names only `crate::problem`) so that every
 //! layer can return them without the layers depending on one another: the model's
 //! [`ModelError`], Kane's method's [`KaneError`] and the numeric model's [`NumericError`].
 //! Each is re-exported where it is raised ([`crate::model`], [`crate::kane`],

@@ -289,7 +289,7 @@ mod tests {
 }
 
 /// Names that go with a derivation's numeric outputs (see
-/// [`OutputLayout`](crate::lower::OutputLayout)). Generated code holds one as a `static`.
+/// [`OutputLayout`]). Generated code holds one as a `static`.
 #[derive(Copy, Clone, Debug)]
 pub struct VehicleLayout<'a> {
     /// Model name.
@@ -402,7 +402,7 @@ pub trait VehicleModel {
     /// Parameter values in [`Derivation::parameters`](crate::lower::Derivation::parameters)
     /// order (the run-time tape's input order).
     fn parameter_values(p: &Self::Params) -> Vec<f64>;
-    /// Every numeric output in [`OutputLayout`](crate::lower::OutputLayout) order (`M`, `C`,
+    /// Every numeric output in [`OutputLayout`] order (`M`, `C`,
     /// `K`, `K_w`, `C_w`, `f_0`, tyre positions, stiffnesses, dampings, given loads, `g`): the
     /// same numbers as the run-time tape's outputs.
     fn output_values(p: &Self::Params) -> Vec<f64>;

@@ -23,7 +23,7 @@ pub enum Item {
     Hitch(String),
     /// An axle, by name.
     Axle(String),
-    /// An entry of [`Vehicle::parameters`], by name.
+    /// An entry of [`Vehicle::parameters`](crate::model::Vehicle::parameters), by name.
     Parameter(String),
 }
 
@@ -322,7 +322,7 @@ pub enum Rule {
     },
     /// An axle with a suspension but no mass (a spring to nothing).
     SuspensionWithoutMass,
-    /// `static_loads: Given` without this axle's entry in [`Vehicle::axle_loads_kg`].
+    /// `static_loads: Given` without this axle's entry in [`Vehicle::axle_loads_kg`](crate::model::Vehicle::axle_loads_kg).
     MissingAxleLoad,
     /// A parameter that no field refers to (it would silently change nothing).
     UnusedParameter,

@@ -15,7 +15,7 @@ pub struct DenseStepper<'s> {
 }
 
 impl<'s> DenseStepper<'s> {
-    /// Prepare a dense stepper, same initial state as [`FastStepper::new`].
+    /// Prepare a dense stepper, same initial state as [`FastStepper::new`](super::FastStepper::new).
     pub fn new(
         sys: &'s CoupledSystem,
         nm: Newmark,

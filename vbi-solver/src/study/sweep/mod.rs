@@ -1,6 +1,6 @@
 //! Running a [`Study`]: in parallel (rayon), streaming each finished group of cases to a CSV
 //! file that is also the journal of the run, resumable after any interruption, shardable across
-//! machines, and merged back with [`merge`].
+//! machines, and merged back with [`merge()`].
 //!
 //! The file: one header line, then one row per case and span with every input in its own
 //! column ([`HEADER`]). Rows of one group are written with one `write` as soon as the group is
@@ -22,7 +22,7 @@
 //! one byte for byte.
 //!
 //! The parts: [`table`] is the file format, `journal` holds, reads back and rewrites the file,
-//! [`summary`] condenses realizations, [`merge`] joins shards; this module schedules the work.
+//! [`summary`](mod@summary) condenses realizations, [`merge`](mod@merge) joins shards; this module schedules the work.
 
 use std::collections::{BTreeMap, HashMap, HashSet};
 use std::path::PathBuf;
