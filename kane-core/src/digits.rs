@@ -6,7 +6,9 @@
 
 use std::fmt;
 
-/// `x` to four significant digits: `0.001`, `28`, `1.235e+06`, `5e-300`, `inf`, `NaN`.
+/// `x` to four significant digits: `0.001`, `28`, `1.235e+06`, `5e-300`, `inf`, `NaN`. The
+/// integer part of a number below 1e6 is never rounded (`36944`, not `3.694e+04`): a mass or a
+/// load reads as the user wrote it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Sig(pub f64);
 

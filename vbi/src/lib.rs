@@ -6,6 +6,15 @@
 #![warn(missing_docs)]
 #![forbid(unsafe_code)]
 
+/// A message on stderr: like `eprintln!`, which panics when stderr is closed, but ignoring a
+/// failed write (there is nowhere left to report it).
+macro_rules! note {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stderr(), $($arg)*);
+    }};
+}
+
 pub mod cli;
 pub mod plot;
 pub mod progress;

@@ -3,15 +3,6 @@
 use clap::{Parser, Subcommand};
 
 mod args;
-/// A message on stderr: like `eprintln!`, which panics when stderr is closed, but ignoring a
-/// failed write (there is nowhere left to report it).
-macro_rules! note {
-    ($($arg:tt)*) => {{
-        use std::io::Write as _;
-        let _ = writeln!(std::io::stderr(), $($arg)*);
-    }};
-}
-
 mod bench;
 mod codegen;
 mod merge;

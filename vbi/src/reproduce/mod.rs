@@ -19,7 +19,6 @@ pub mod studies;
 mod summary;
 pub mod table3_set;
 
-use std::io::Write;
 use std::path::Path;
 use std::time::Instant;
 
@@ -101,8 +100,7 @@ pub fn reproduce(
                 name: n.to_string(),
                 source: Box::new(source),
             })?;
-            // Ignoring errors: `eprintln!` panics on a closed stderr.
-            let _ = writeln!(std::io::stderr(), "{n}: {} cases", cases.len());
+            note!("{n}: {} cases", cases.len());
         }
         let r = sweep_with_progress(
             &st,
@@ -147,11 +145,7 @@ pub fn reproduce(
     let readme = out.join("README.md");
     write(&readme, &md)?;
     if progress {
-        let _ = writeln!(
-            std::io::stderr(),
-            "{}: done in {total:.1} s",
-            readme.display()
-        );
+        note!("{}: done in {total:.1} s", readme.display());
     }
     Ok(())
 }

@@ -3,21 +3,7 @@
 //! simply-supported beam, the gross weight with the static loads `vbi vehicle matrices
 //! --json` reports, the damping with the scenario's ratio.
 
-use std::process::Command;
-
-fn vbi(args: &[&str]) -> String {
-    let out = Command::new(env!("CARGO_BIN_EXE_vbi"))
-        .args(args)
-        .output()
-        .expect("vbi runs");
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "vbi {args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stdout).expect("UTF-8")
-}
+use super::support::stdout_of as vbi;
 
 /// The number written just after `before` in `text`.
 fn number_after(text: &str, before: &str) -> f64 {

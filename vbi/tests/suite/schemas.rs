@@ -2,19 +2,16 @@
 //! (docs/schemas/), and the schemas' refusal of documents that drift from them: a schema that
 //! accepted anything would pass the first half alone.
 
+use serde_json::{Value, json};
 use std::path::Path;
+
 use std::process::Command;
 
-use serde_json::{Value, json};
+use super::support::stdout_of;
 
+/// The JSON document a successful `vbi` run prints.
 fn vbi(args: &[&str]) -> Value {
-    let out = Command::new(env!("CARGO_BIN_EXE_vbi"))
-        .args(args)
-        .output()
-        .expect("vbi runs");
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(0), "vbi {args:?}: {err}");
-    serde_json::from_slice(&out.stdout).expect("stdout is one JSON document")
+    serde_json::from_str(&stdout_of(args)).expect("stdout is one JSON document")
 }
 
 fn schema(name: &str) -> Value {

@@ -4,19 +4,7 @@
 
 use std::process::Command;
 
-fn vbi(args: &[&str]) -> String {
-    let out = Command::new(env!("CARGO_BIN_EXE_vbi"))
-        .args(args)
-        .output()
-        .expect("vbi runs");
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "vbi {args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stdout).expect("UTF-8")
-}
+use super::support::stdout_of as vbi;
 
 /// The subcommands `vbi --help` lists (its `Commands:` section), without `help`.
 fn subcommands() -> Vec<String> {

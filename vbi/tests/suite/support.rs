@@ -14,6 +14,22 @@ pub fn vbi(args: &[&str], dir: &Path) -> Output {
         .expect("vbi runs")
 }
 
+/// The stdout of a `vbi` run (in the test's working directory) that must succeed: a failure
+/// stops the test with the command and its stderr.
+pub fn stdout_of(args: &[&str]) -> String {
+    let out = Command::new(env!("CARGO_BIN_EXE_vbi"))
+        .args(args)
+        .output()
+        .expect("vbi runs");
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "vbi {args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout).expect("UTF-8")
+}
+
 /// A fresh, empty directory for one test (`tag` names it; the process id and a counter keep
 /// the suite's concurrent tests and runs apart, even with equal tags). Tests remove it when
 /// they pass, so a failure leaves it to look at.
