@@ -23,7 +23,7 @@ use crate::bridge::viaduct::Statics;
 use crate::crossing::coupling::CoupledSystem;
 use crate::crossing::inertia::inertia_coefficients;
 use crate::crossing::integrate::State;
-use crate::crossing::sections::scan_max;
+use crate::crossing::static_search::{self, Search, scan_max};
 
 /// The extremes of one support's reaction over a crossing.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -203,11 +203,16 @@ impl ReactionProbes {
     /// The static reaction of support `s` with the front axle at global `front`. A tyre over
     /// the support between two simple spans loads one of them (the first), as in the run.
     fn static_at(&self, sys: &CoupledSystem, s: usize, front: f64) -> f64 {
+        let loads = sys.vehicle.tyres.iter();
+        self.static_of(s, loads.map(|c| (c.static_load_n, front - c.offset_m)))
+    }
+
+    /// The static reaction of support `s` to `(load, global position)` pairs.
+    fn static_of(&self, s: usize, loads: impl Iterator<Item = (f64, f64)>) -> f64 {
         let mut r = 0.0;
-        for c in &sys.vehicle.tyres {
-            let x = front - c.offset_m;
+        for (load, x) in loads {
             if let Some(t) = self.supports[s].1.iter().find(|t| t.line.covers(x)) {
-                r += c.static_load_n * t.line.at(x);
+                r += load * t.line.at(x);
             }
         }
         r
@@ -216,12 +221,29 @@ impl ReactionProbes {
     /// The (least, largest) static reaction of support `s` over every position of the vehicle:
     /// a tyre over each support (the breakpoints of the lines, where a simple span's piecewise
     /// linear reaction has its extremes), a scan of 4000 positions and a golden-section
-    /// refinement of each extreme.
+    /// refinement of each extreme. Under traffic, over the run's instants, every vehicle's
+    /// static loads at their places ([`static_search`]).
     pub fn static_extremes(&self, sys: &CoupledSystem, s: usize) -> (f64, f64) {
         let via = &sys.viaduct;
         let tyres = &sys.vehicle.tyres;
-        let max_off = tyres.iter().map(|c| c.offset_m).fold(0.0, f64::max);
         let end = *via.supports.last().unwrap();
+        let lines = static_search::Lines {
+            region: (via.supports[0], end),
+            breaks: &via.supports,
+            jumps: false,
+            piecewise_linear: false,
+        };
+        if let Search::Time(at) = static_search::search(sys, lines) {
+            let f = |t: f64| {
+                let loads = tyres.iter().enumerate();
+                self.static_of(
+                    s,
+                    loads.map(|(i, c)| (c.static_load_n, sys.tyre_position(i, t))),
+                )
+            };
+            return (at.min(&f), at.max(&f));
+        }
+        let max_off = tyres.iter().map(|c| c.offset_m).fold(0.0, f64::max);
         let mut points: Vec<f64> = Vec::new();
         for c in tyres {
             points.extend(via.supports.iter().map(|x| x + c.offset_m));
@@ -230,7 +252,11 @@ impl ReactionProbes {
         points.extend((0..=n).map(|i| (end + max_off) * i as f64 / n as f64));
         let h = (end + max_off) / n as f64;
         let f = |p: f64| self.static_at(sys, s, p);
-        (-scan_max(&|p| -f(p), &points, h), scan_max(&f, &points, h))
+        let all = (f64::NEG_INFINITY, f64::INFINITY);
+        (
+            -scan_max(&|p| -f(p), &points, h, all),
+            scan_max(&f, &points, h, all),
+        )
     }
 
     /// Support `s`'s terms as (block, offset of its modal coordinates, `c_j` per mode): its

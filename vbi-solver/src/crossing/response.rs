@@ -28,6 +28,7 @@ use crate::crossing::history::{Layout, Observer, PROGRESS_EVERY, Sample, Unobser
 use crate::crossing::integrate::{
     FastStepper, IntegrationError, Newmark, State, Stepper, default_dt,
 };
+use crate::crossing::static_search;
 use crate::crossing::torsion::{SpanTorsion, TorsionPeaks, TwistProbes};
 use crate::crossing::traffic::Direction;
 
@@ -473,10 +474,10 @@ fn one_vehicle_peaks(
 }
 
 /// [`static_peaks`] of traffic: the largest static response over the run's time, every
-/// vehicle's static loads at its positions at each instant. The candidates are the instants a
-/// tyre passes a breakpoint of the lines (exact for a simple span's moment under vehicles at
-/// constant speed, where the response is piecewise linear in time between them) and a scan of
-/// the instants some tyre is on the block, its best refined by golden section.
+/// vehicle's static loads at its positions at each instant, at the instants of
+/// [`static_search::instants`] (exact for a simple span's moment under vehicles at constant
+/// speed, where the response is piecewise linear in time between a tyre's passes of the
+/// breakpoints).
 fn traffic_peaks(
     sys: &CoupledSystem,
     block_start: f64,
@@ -486,85 +487,27 @@ fn traffic_peaks(
     exact: bool,
 ) -> (f64, f64) {
     let tyres = &sys.vehicle.tyres;
-    let end = sys.duration();
-    // Each vehicle's front axle once per instant, its tyres from it.
-    let total = |f: &dyn Fn(f64, f64) -> f64, t: f64| -> f64 {
+    let total = |f: &InfluenceLine, t: f64| -> f64 {
         let mut sum = 0.0;
-        for m in &sys.traffic.members {
-            let x = m.motion.front(t) - block_start;
-            let off = |c: &kane_core::numeric::Tyre| match m.motion.direction {
-                Direction::Forward => x - c.offset_m,
-                Direction::Backward => x + c.offset_m,
-            };
-            for i in m.tyres.clone() {
-                let c = &tyres[i];
-                sum += c.static_load_n * f(off(c), sys.tyre_lateral(i));
-            }
+        for (i, c) in tyres.iter().enumerate() {
+            let x = sys.tyre_position(i, t) - block_start;
+            sum += c.static_load_n * f(x, sys.tyre_lateral(i));
         }
         sum
     };
-    // The instants some tyre may stand on the block, and those a tyre passes a breakpoint.
-    let (mut ta, mut tb) = (f64::INFINITY, f64::NEG_INFINITY);
-    let mut passes = vec![0.0, end];
-    for (i, c) in tyres.iter().enumerate() {
-        let m = sys.traffic.member_of(i);
-        let (near, far, off) = match m.motion.direction {
-            Direction::Forward => (block_start, block_start + lb, c.offset_m),
-            Direction::Backward => (block_start + lb, block_start, -c.offset_m),
-        };
-        let x0 = sys.tyre_position(i, 0.0);
-        let inside = x0 >= block_start && x0 <= block_start + lb;
-        let enter = if inside {
-            Some(0.0)
-        } else {
-            m.motion.time_at(near + off)
-        };
-        if let Some(t) = enter.filter(|&t| t <= end) {
-            ta = ta.min(t);
-            tb = tb.max(m.motion.time_at(far + off).map_or(end, |t| t.min(end)));
-        }
-        for &b in breaks {
-            if let Some(t) = m.motion.time_at(block_start + b + off) {
-                passes.push(t.min(end));
-            }
-        }
-    }
-    let steady = sys.traffic.members.iter().all(|m| m.motion.accel == 0.0);
-    let speed = sys.max_speed();
-    let longest = sys
-        .traffic
-        .members
-        .iter()
-        .map(|m| m.length)
-        .fold(0.0, f64::max);
-    let maximize = |f: &dyn Fn(f64, f64) -> f64, exact_breaks: bool| -> f64 {
-        let mut best = (0.0f64, 0.0f64);
-        let mut consider = |t: f64| {
-            let v = total(f, t);
-            if v > best.1 {
-                best = (t, v);
-            }
-        };
-        for &t in &passes {
-            consider(t);
-        }
-        if (exact_breaks && steady) || ta >= tb {
-            return best.1;
-        }
-        // 4000 samples per block length plus vehicle length driven at the highest speed (as
-        // one vehicle's scan), at most 400 000.
-        let laps = ((tb - ta) * speed / (lb + longest))
-            .ceil()
-            .clamp(1.0, 100.0);
-        let n = 4000 * laps as usize;
-        for i in 0..=n {
-            consider(ta + (tb - ta) * i as f64 / n as f64);
-        }
-        let h = (tb - ta) / n as f64;
-        let bracket = ((best.0 - h).max(ta), (best.0 + h).min(tb));
-        golden(&|t| total(f, t), bracket, best.1)
+    let global: Vec<f64> = breaks.iter().map(|b| block_start + b).collect();
+    let lines = |piecewise_linear| static_search::Lines {
+        region: (block_start, block_start + lb),
+        breaks: &global,
+        jumps: false,
+        piecewise_linear,
     };
-    (maximize(mi, exact), maximize(di, false))
+    let peak = |f: &InfluenceLine, piecewise_linear| {
+        static_search::instants(sys, lines(piecewise_linear))
+            .max(&|t| total(f, t))
+            .max(0.0)
+    };
+    (peak(mi, exact), peak(di, false))
 }
 
 /// Peaks and amplification of one span.

@@ -7,7 +7,8 @@
 //! simple span, the statically indeterminate lines of a continuous girder), or by mode
 //! displacement where the model defines no lines (a modal file) or the scenario asks for it
 //! ([`StaticMethod::Modal`]). The static extremes are those of the same lines under the
-//! vehicle's static axle loads at every position.
+//! vehicle's static axle loads at every position (under traffic, every vehicle's at each
+//! instant of the run: [`crate::crossing::static_search`]).
 //!
 //! The shear is `V = dM/dx`, positive when the part of the deck left of the section is pushed
 //! up. Under a load it jumps; the jump is taken on the left of the section, so a section on a
@@ -47,6 +48,7 @@ use crate::crossing::inertia::inertia_coefficients;
 use crate::crossing::integrate::{FastStepper, IntegrationError, Newmark, State, Stepper};
 use crate::crossing::reactions::{ReactionProbes, ReactionResult};
 use crate::crossing::response::StaticMethod;
+use crate::crossing::static_search::{self, Search, scan_max};
 use crate::warning::Warning;
 
 /// A static extreme smaller than this fraction of `W L` (the vehicle's weight times the length
@@ -274,10 +276,25 @@ impl Probe {
     /// The static moment, shear and downward deflection at this section with the vehicle's
     /// front axle at `front` (block-local), by the probe's recovery.
     fn static_at(&self, sys: &CoupledSystem, front: f64) -> Response {
+        let loads = sys.vehicle.tyres.iter();
+        self.static_of(sys, loads.map(|c| (c.static_load_n, front - c.offset_m)))
+    }
+
+    /// The static response at this section under the traffic's static loads at time `t`.
+    fn static_at_time(&self, sys: &CoupledSystem, t: f64) -> Response {
+        let start = sys.viaduct.blocks[self.block].start;
+        let loads = sys.vehicle.tyres.iter().enumerate();
+        self.static_of(
+            sys,
+            loads.map(|(i, c)| (c.static_load_n, sys.tyre_position(i, t) - start)),
+        )
+    }
+
+    /// The static response at this section to `(load, block-local position)` pairs.
+    fn static_of(&self, sys: &CoupledSystem, loads: impl Iterator<Item = (f64, f64)>) -> Response {
         let blk = &sys.viaduct.blocks[self.block];
         let mut r = Response::default();
-        for c in &sys.vehicle.tyres {
-            let a = front - c.offset_m;
+        for (load, a) in loads {
             if !(0.0..=blk.length()).contains(&a) {
                 continue;
             }
@@ -295,9 +312,9 @@ impl Probe {
                 }
                 _ => self.influence(a),
             };
-            r.moment += c.static_load_n * i.moment;
-            r.shear += c.static_load_n * i.shear;
-            r.deflection += c.static_load_n * i.deflection;
+            r.moment += load * i.moment;
+            r.shear += load * i.shear;
+            r.deflection += load * i.deflection;
         }
         r
     }
@@ -311,6 +328,35 @@ impl Probe {
         let via = &sys.viaduct;
         let blk = &via.blocks[self.block];
         let lb = blk.length();
+        let global: Vec<f64> = blk
+            .spans
+            .clone()
+            .map(|s| via.supports[s])
+            .chain([blk.start + lb, self.x])
+            .collect();
+        let lines = |jumps| static_search::Lines {
+            region: (blk.start, blk.start + lb),
+            breaks: &global,
+            jumps,
+            piecewise_linear: false,
+        };
+        if let Search::Time(at_passes) = static_search::search(sys, lines(false)) {
+            // Under traffic: over the run's instants (with a hair either side of each pass
+            // for the shear).
+            let sides = static_search::instants(sys, lines(true));
+            let at = |t| self.static_at_time(sys, t);
+            return StaticExtremes {
+                moment: (
+                    at_passes.min(&|t| at(t).moment),
+                    at_passes.max(&|t| at(t).moment),
+                ),
+                shear: (sides.min(&|t| at(t).shear), sides.max(&|t| at(t).shear)),
+                deflection: (
+                    at_passes.min(&|t| at(t).deflection),
+                    at_passes.max(&|t| at(t).deflection),
+                ),
+            };
+        }
         let tyres = &sys.vehicle.tyres;
         let max_off = tyres.iter().map(|c| c.offset_m).fold(0.0, f64::max);
         let mut points: Vec<f64> = Vec::new();
@@ -338,41 +384,19 @@ impl Probe {
             }
         }
         let at = |p| self.static_at(sys, p);
-        let m_max = scan_max(&|p| at(p).moment, &points, h);
-        let m_min = -scan_max(&|p| -at(p).moment, &points, h);
-        let y_max = scan_max(&|p| at(p).deflection, &points, h);
-        let y_min = -scan_max(&|p| -at(p).deflection, &points, h);
-        let v_max = scan_max(&|p| at(p).shear, &sides, h);
-        let v_min = -scan_max(&|p| -at(p).shear, &sides, h);
+        let all = (f64::NEG_INFINITY, f64::INFINITY);
+        let m_max = scan_max(&|p| at(p).moment, &points, h, all);
+        let m_min = -scan_max(&|p| -at(p).moment, &points, h, all);
+        let y_max = scan_max(&|p| at(p).deflection, &points, h, all);
+        let y_min = -scan_max(&|p| -at(p).deflection, &points, h, all);
+        let v_max = scan_max(&|p| at(p).shear, &sides, h, all);
+        let v_min = -scan_max(&|p| -at(p).shear, &sides, h, all);
         StaticExtremes {
             moment: (m_min, m_max),
             shear: (v_min, v_max),
             deflection: (y_min, y_max),
         }
     }
-}
-
-/// The largest `f` over `points`, refined by a golden-section search within `h` either side
-/// of the best of them (where a scan `h` apart may have missed the peak between two).
-pub(crate) fn scan_max(f: &dyn Fn(f64) -> f64, points: &[f64], h: f64) -> f64 {
-    let mut best = (0.0, f64::NEG_INFINITY);
-    for &p in points {
-        let v = f(p);
-        if v > best.1 {
-            best = (p, v);
-        }
-    }
-    let (mut a, mut b) = (best.0 - h, best.0 + h);
-    let g = 0.5 * (5f64.sqrt() - 1.0);
-    for _ in 0..60 {
-        let (c1, c2) = (b - g * (b - a), a + g * (b - a));
-        if f(c1) > f(c2) {
-            b = c2;
-        } else {
-            a = c1;
-        }
-    }
-    best.1.max(f(0.5 * (a + b)))
 }
 
 /// The node of a girder mesh nearest `x` (its influence lines of deflection need one).

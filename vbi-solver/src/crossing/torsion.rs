@@ -26,6 +26,7 @@ use crate::bridge::span::{SpanModel, moment_influence};
 use crate::crossing::coupling::CoupledSystem;
 use crate::crossing::integrate::State;
 use crate::crossing::response::StaticMethod;
+use crate::crossing::static_search::{self, Search};
 
 /// The peaks of one edge girder over a crossing.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -321,7 +322,12 @@ struct StaticTorsion {
     edge: [f64; 2],
 }
 
-/// The static peaks of span `k` under the static wheel loads driven across: its largest
+/// The static midspan moment and eccentric moment at one value of a static search's
+/// parameter (the front axle's position, or the run's time).
+type MomentsAt<'a> = dyn Fn(f64) -> (f64, f64) + 'a;
+
+/// The static peaks of span `k` under the static wheel loads driven across (under traffic,
+/// every vehicle's at each instant of the run): its largest
 /// |twist| (a span with torsional modes) and its edge girders' largest moments, by the
 /// probes' recovery (exact influence lines, or the truncated modal series of the retained
 /// modes with [`StaticMethod::Modal`]). The exact lines are piecewise linear in the vehicle's
@@ -369,25 +375,42 @@ fn static_torsion(sys: &CoupledSystem, tp: &TwistProbes, k: usize) -> StaticTors
         Twist::Modes { rigidity, .. } => Some(*rigidity),
         _ => None,
     };
-    // Front axle X from the span's start; tyre i at X - offset_i.
-    let at = |x: f64| -> (f64, f64) {
+    // The midspan moment and eccentric moment with tyre i at `local(i)` from the span's start.
+    let at_places = |local: &dyn Fn(usize) -> f64| -> (f64, f64) {
         let (mut m, mut me) = (0.0, 0.0);
         for (i, c) in tyres.iter().enumerate() {
-            let a = x - c.offset_m;
+            let a = local(i);
             m += c.static_load_n * moment(a);
             me += c.static_load_n * tp.lateral[i] * eccentric(a);
         }
         (m, me)
     };
-    let mut xs: Vec<f64> = tyres
-        .iter()
-        .flat_map(|c| [0.0, l / 2.0, l].map(|b| b + c.offset_m))
-        .collect();
-    if modal {
-        let max_off = tyres.iter().map(|c| c.offset_m).fold(0.0, f64::max);
-        let n = 4000;
-        xs.extend((0..=n).map(|i| (l + max_off) * i as f64 / n as f64));
-    }
+    let lines = static_search::Lines {
+        region: (p.start, p.start + l),
+        breaks: &[p.start, p.start + l / 2.0, p.start + l],
+        jumps: false,
+        piecewise_linear: !modal,
+    };
+    // One vehicle from the approach: over its front axle X from the span's start, tyre i at
+    // X - offset_i; traffic: over the run's instants, every tyre at its place.
+    let (xs, at): (Vec<f64>, Box<MomentsAt>) = match static_search::search(sys, lines) {
+        Search::Front => {
+            let mut xs: Vec<f64> = tyres
+                .iter()
+                .flat_map(|c| [0.0, l / 2.0, l].map(|b| b + c.offset_m))
+                .collect();
+            if modal {
+                let max_off = tyres.iter().map(|c| c.offset_m).fold(0.0, f64::max);
+                let n = 4000;
+                xs.extend((0..=n).map(|i| (l + max_off) * i as f64 / n as f64));
+            }
+            (xs, Box::new(move |x| at_places(&|i| x - tyres[i].offset_m)))
+        }
+        Search::Time(instants) => (
+            instants.points,
+            Box::new(move |t| at_places(&|i| sys.tyre_position(i, t) - p.start)),
+        ),
+    };
     let (mut twist, mut edge) = (0.0f64, [f64::NEG_INFINITY; 2]);
     for &x in &xs {
         let (m, me) = at(x);

@@ -655,34 +655,220 @@ fn bad_traffic_is_refused_naming_the_field() {
     assert!(e.contains("start"), "{e}");
 }
 
+/// The reference for sections under traffic: the moment and downward
+/// deflection at `x` of an undamped simple span of the paper's (`L`, `MU`, `EI`, `modes`
+/// modes) under a force `p` entering at `t0` at speed `c` (Frýba, ch. 1: the exact static part
+/// plus each mode's dynamic remainder while the force is on the span, `q_j - q_j,static =
+/// 2 p / (mu L) [sin(W t) (1 / (w^2 - W^2) - 1 / w^2) - W / (w (w^2 - W^2)) sin(w t)]`), and
+/// each mode's free vibration from its state at the exit once it has left (the static part
+/// is then zero: the moment is the modal series `EI k^2 sin(k x) q_j`).
+fn fryba_with_exit(p: f64, c: f64, t0: f64, x: f64, t: f64, modes: usize) -> (f64, f64) {
+    use vbi_solver::bridge::span::{deflection_influence, moment_influence};
+    let tau = t - t0;
+    if tau <= 0.0 {
+        return (0.0, 0.0);
+    }
+    let exit = L / c;
+    let on = tau <= exit;
+    let (mut m, mut y) = if on {
+        (
+            p * moment_influence(L, x, c * tau),
+            p * deflection_influence(L, EI, x, c * tau),
+        )
+    } else {
+        (0.0, 0.0)
+    };
+    for j in 1..=modes {
+        let k = j as f64 * PI / L;
+        let w = k * k * (EI / MU).sqrt();
+        let om = k * c;
+        let amp = 2.0 * p / (MU * L * (w * w - om * om));
+        let d = if on {
+            let q = amp * ((om * tau).sin() - om / w * (w * tau).sin());
+            q - 2.0 * p / (MU * L * w * w) * (om * tau).sin()
+        } else {
+            let q = amp * ((om * exit).sin() - om / w * (w * exit).sin());
+            let qd = amp * om * ((om * exit).cos() - (w * exit).cos());
+            let s = tau - exit;
+            q * (w * s).cos() + qd / w * (w * s).sin()
+        };
+        m += EI * k * k * (k * x).sin() * d;
+        y += (k * x).sin() * d;
+    }
+    (m, y)
+}
+
 #[test]
-fn sections_and_torsion_with_traffic_are_refused_naming_the_field() {
-    use vbi_solver::crossing::scenario::{Platoon, Scenario};
-    let platoon = Some(Platoon {
-        vehicles: 2,
-        gap_m: 10.0,
-    });
+fn sections_under_two_forces_match_the_sum_of_frybas_solutions() {
+    use vbi_solver::crossing::sections::cross_sections;
+    // Two forces, 100 kN and 80 kN, 7 m apart at the same speed (alpha = 0.25) over the
+    // paper's undamped span, and 10 m of departure: the quarter point's extremes over the run
+    // against the sum of both forces' solutions sampled at the same instants (the beam is
+    // linear), through both forces' free vibration after they leave.
+    let modes = 10;
+    let span = common::paper_span(modes, 0.0);
+    let f1 = span.model().unwrap().frequency_hz(1);
+    let c = 0.25 * 2.0 * f1 * L;
+    let (p1, p2, d, x) = (100.0e3, 80.0e3, 7.0, L / 4.0);
+    let v = Viaduct::uniform(&span, 1, 0.0, 0.0).unwrap();
+    let prof = RoadProfile::smooth(&v);
+    let sys = CoupledSystem::with_traffic(
+        vec![
+            (common::moving_force(p1), Motion::constant(0.0, c)),
+            (common::moving_force(p2), Motion::constant(-d, c)),
+        ],
+        v,
+        prof,
+        10.0,
+    )
+    .unwrap();
+    // dt = 2.5e-5 s as the single force's section test (the moment carries mode 10, whose
+    // Newmark period error at this step is 2.7e-4).
+    let dt = 2.5e-5;
+    let run = cross_sections(&sys, Newmark::default(), dt, StaticMethod::Exact, &[x]).unwrap();
+    let r = &run.sections[0];
+    let steps = (sys.duration() / dt).ceil() as usize;
+    let (mut m_max, mut m_min, mut y_max) = (0.0f64, 0.0f64, 0.0f64);
+    for n in 0..=steps {
+        let t = n as f64 * dt;
+        let (ma, ya) = fryba_with_exit(p1, c, 0.0, x, t, modes);
+        let (mb, yb) = fryba_with_exit(p2, c, d / c, x, t, modes);
+        m_max = m_max.max(ma + mb);
+        m_min = m_min.min(ma + mb);
+        y_max = y_max.max(ya + yb);
+    }
+    // As the single force's test: the soft tyres change the forces by < 1e-7 N and Newmark's
+    // error is ~1e-6 relative, so 1e-4 of the peak bounds what must be round-off and step
+    // error.
+    assert!(
+        (r.max_moment_nm / m_max - 1.0).abs() < 1e-4,
+        "{} vs {m_max}",
+        r.max_moment_nm
+    );
+    assert!((r.min_moment_nm - m_min).abs() < 1e-4 * m_max);
+    assert!((r.max_deflection_m / y_max - 1.0).abs() < 1e-4);
+    // The static reference is both forces' (closed form in the next test): the second at the
+    // section with the first at midspan, P2 3L/16 + P1 L/8.
+    let stat = p2 * 3.0 * L / 16.0 + p1 * L / 8.0;
+    assert!((r.max_static_moment_nm / stat - 1.0).abs() < 1e-9);
+    assert_eq!(r.daf, Some(r.max_moment_nm / r.max_static_moment_nm));
+    assert!(
+        r.max_moment_nm > 0.9 * stat,
+        "both forces on the span together"
+    );
+}
+
+#[test]
+fn the_static_references_of_sections_reactions_and_twist_follow_the_traffic() {
+    use vbi_solver::bridge::span::{Torsion, deflection_influence};
+    use vbi_solver::crossing::response::{CrossingOptions, cross};
+    use vbi_solver::crossing::sections::cross_sections;
+    // Closed forms of a simple span's lines (hand derivation), for two equal forces P a
+    // quarter span apart (d = L/4) driving forward at the same speed, at lateral e on a span
+    // that twists, and for one force driving backward from the far support:
+    // - moment at x = L/4: the rear force at the section and the front one at midspan,
+    //   P (3L/16 + L/8) = 5 P L / 16 (the front one at the section gives 3 P L / 16 only);
+    //   one force either way: 3 P L / 16;
+    // - shear at x (dM/dx): both just right of it, P (3/4 + 1/2) = 5 P / 4; the front one just
+    //   left of it (the rear one then off the span), -P / 4; one force: 3 P / 4 and -P / 4;
+    // - each end support: the rear force on it and the front one d inside, P (1 + 3/4);
+    //   one force: P;
+    // - the twist at midspan (the moment line over GJ times the torque P e): the front force
+    //   at midspan and the rear one at L/4, P e (L/4 + L/8) / GJ; one force: P e L / (4 GJ).
+    // Before this, the static references stood every force at the first one's place.
+    let (p, e, d, x) = (100.0e3, 1.5, L / 4.0, L / 4.0);
+    let gj = 2.5e10;
+    let twisting = || {
+        Viaduct::new(&[common::paper_span(10, 0.005)], 0.0, 0.0)
+            .unwrap()
+            .with_torsion(Torsion {
+                rigidity: gj,
+                polar_inertia: 1.66e5,
+            })
+            .unwrap()
+    };
+    let backward = Motion {
+        direction: Direction::Backward,
+        ..Motion::constant(L, 20.0)
+    };
     let cases = [
         (
-            Scenario {
-                sections_m: Some(vec![10.0]),
-                platoon,
-                ..Scenario::default()
-            },
-            "sections_m",
+            "pair",
+            vec![
+                (common::moving_force(p), Motion::constant(0.0, 20.0)),
+                (common::moving_force(p), Motion::constant(-d, 20.0)),
+            ],
+            [5.0 * p * L / 16.0, 1.25 * p, -0.25 * p, 1.75 * p],
+            3.0 * p * e * L / (8.0 * gj),
         ),
         (
-            Scenario {
-                torsional_rigidity_nm2: Some(2.0e10),
-                polar_inertia_kg_m: Some(1.5e5),
-                platoon,
-                ..Scenario::default()
-            },
-            "torsional_rigidity_nm2",
+            "backward",
+            vec![(common::moving_force(p), backward)],
+            [3.0 * p * L / 16.0, 0.75 * p, -0.25 * p, p],
+            p * e * L / (4.0 * gj),
         ),
     ];
-    for (s, name) in cases {
-        let err = s.validate().expect_err(name).to_string();
-        assert!(err.contains(name), "{err}");
+    for (name, traffic, [moment, v_max, v_min, reaction], twist) in cases {
+        let via = twisting();
+        let prof = RoadProfile::smooth(&via);
+        let sys = CoupledSystem::with_traffic(traffic, via, prof, 0.0)
+            .unwrap()
+            .with_lane_offset(e)
+            .unwrap();
+        let run =
+            cross_sections(&sys, Newmark::default(), 1e-3, StaticMethod::Exact, &[x]).unwrap();
+        let r = &run.sections[0];
+        // The extremes are at a force on a breakpoint (exactly a candidate instant), or a
+        // hair (1e-9 of the span) beside it for the shear: 1e-8 relative.
+        assert!(
+            (r.max_static_moment_nm / moment - 1.0).abs() < 1e-9,
+            "{name}: {} vs {moment}",
+            r.max_static_moment_nm
+        );
+        assert_eq!(r.min_static_moment_nm, 0.0, "{name}");
+        assert!((r.max_static_shear_n / v_max - 1.0).abs() < 1e-8, "{name}");
+        assert!((r.min_static_shear_n / v_min - 1.0).abs() < 1e-8, "{name}");
+        for s in &run.reactions {
+            assert!(
+                (s.max_static_reaction_n / reaction - 1.0).abs() < 1e-9,
+                "{name}: support {} {} vs {reaction}",
+                s.support,
+                s.max_static_reaction_n
+            );
+            assert!(s.min_static_reaction_n.abs() < 1e-9 * p, "{name}");
+        }
+        // The deflection line is smooth: the reference is a scan of 200 001 positions of
+        // the front force (spacing 0.17 mm: the peak is missed by at most its curvature times
+        // the spacing squared, 1e-9 of it).
+        let fronts: Vec<f64> = sys.traffic.members.iter().map(|m| m.motion.start).collect();
+        let n = 200_000;
+        let y_ref = (0..=n)
+            .map(|k| {
+                let s = 2.0 * L * k as f64 / n as f64;
+                fronts
+                    .iter()
+                    .map(|&f0| {
+                        // Forward: the front force at s - (its lag d); backward: at L - s.
+                        let a = if name == "backward" { L - s } else { s + f0 };
+                        if (0.0..=L).contains(&a) {
+                            p * deflection_influence(L, EI, x, a)
+                        } else {
+                            0.0
+                        }
+                    })
+                    .sum::<f64>()
+            })
+            .fold(0.0, f64::max);
+        assert!(
+            (r.max_static_deflection_m / y_ref - 1.0).abs() < 1e-7,
+            "{name}: {} vs {y_ref}",
+            r.max_static_deflection_m
+        );
+        let c = cross(&sys, &CrossingOptions::default()).unwrap();
+        let st = c.torsion[0].max_static_abs_twist_rad.unwrap();
+        assert!(
+            (st / twist - 1.0).abs() < 1e-9,
+            "{name}: twist {st} vs {twist}"
+        );
     }
 }

@@ -411,26 +411,6 @@ impl Scenario {
     /// `traffic` (each vehicle's start, speed and acceleration finite and within the bounds of
     /// road traffic) or `platoon`, not both.
     fn validate_traffic(&self) -> Result<(), ScenarioError> {
-        // The static references of the sections, the reactions and the twist search the
-        // positions of one vehicle driving forward from the approach; under traffic they
-        // would stand every vehicle at the first one's place. Refused until they follow it.
-        if self.has_traffic() {
-            let one_vehicle_only = [
-                ("sections_m", self.sections_m.is_some()),
-                (
-                    "torsional_rigidity_nm2",
-                    self.torsional_rigidity_nm2.is_some(),
-                ),
-                ("deck_girders", self.deck_girders.is_some()),
-            ];
-            if let Some((name, _)) = one_vehicle_only.iter().find(|c| c.1) {
-                return Err(field(
-                    name,
-                    "is of one vehicle driving forward: drop it or `traffic`/`platoon` (the \
-                     static reference under traffic is not implemented for it)",
-                ));
-            }
-        }
         if let Some(p) = self.platoon {
             if self.traffic.is_some() {
                 return Err(field(
