@@ -10,6 +10,6 @@ pub mod reactions;
 pub mod response;
 pub mod scenario;
 pub mod sections;
-pub(crate) mod static_search;
+pub mod static_search;
 pub mod torsion;
 pub mod traffic;

@@ -3,17 +3,16 @@
 //! load, summed) over the configurations the traffic passes through.
 //!
 //! One vehicle driving forward at constant speed from the approach sweeps every position of
-//! its front axle, so its search runs over that position ([`Search::Front`]), as it always
-//! has. Any other traffic (several vehicles, one that accelerates, brakes, starts on the deck
-//! or drives backward) is searched over the run's time ([`Search::Time`]): every vehicle's
-//! tyres at their places at each instant, so the static reference is the static response to
-//! the same traffic.
+//! its front axle, so its search runs over that position, as it always has. Any other traffic
+//! (several vehicles, one that accelerates, brakes, starts on the deck or drives backward) is
+//! searched over the run's time: every vehicle's tyres at their places at each instant, so the
+//! static reference is the static response to the same traffic.
 //!
 //! The candidates are the instants some tyre passes a breakpoint of the lines (a support,
 //! the section, midspan: where a line piecewise linear in the load's position has its
 //! extremes, so that under vehicles at constant speed the search is exact there), the run's
 //! first and last instants, and a scan of the instants some tyre is on the region; the best
-//! scanned candidate is refined by a golden-section search ([`scan_max`]).
+//! scanned candidate is refined by a golden-section search.
 
 use crate::crossing::coupling::CoupledSystem;
 use crate::crossing::traffic::Direction;
