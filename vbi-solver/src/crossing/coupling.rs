@@ -28,6 +28,7 @@ use kane_core::numeric::{LinearVehicle, NumericError};
 
 use crate::bridge::profile::RoadProfile;
 use crate::bridge::viaduct::Viaduct;
+use crate::crossing::traffic::{self, Direction, Member, Motion, SETTLE_PERIODS, Traffic};
 
 /// Why a coupled system cannot be built.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -57,27 +58,75 @@ pub enum CouplingError {
     /// A non-positive or non-finite speed.
     #[error("field `speed` must be positive and finite, got {} m/s", kane_core::digits::Sig(*.0))]
     Speed(f64),
+    /// No vehicle at all.
+    #[error("field `traffic` must hold at least one vehicle")]
+    NoTraffic,
+    /// A vehicle's motion is unusable.
+    #[error("traffic vehicle {vehicle}: field `{field}` {reason}")]
+    Motion {
+        /// The vehicle's place in the traffic, 1-based.
+        vehicle: usize,
+        /// Field name.
+        field: &'static str,
+        /// What is wrong.
+        reason: String,
+    },
 }
 
-/// A vehicle driving at constant speed over a viaduct with a road profile.
+/// Vehicles driving over a viaduct with a road profile: one vehicle at constant speed
+/// ([`CoupledSystem::new`]) or any traffic ([`CoupledSystem::with_traffic`]).
 #[derive(Clone, Debug)]
 pub struct CoupledSystem {
-    /// The linear vehicle.
+    /// The linear vehicle: the one vehicle, or the composite of the traffic's
+    /// ([`traffic::composite`]), whose matrices are block diagonal.
     pub vehicle: LinearVehicle,
+    /// Where each vehicle's DOFs and tyres sit in `vehicle`, and how each moves.
+    pub traffic: Traffic,
     /// The bridge: its spans and modal blocks.
     pub viaduct: Viaduct,
     /// The road profile (hog + roughness).
     pub profile: RoadProfile,
-    /// Speed, m/s.
-    pub speed: f64,
-    /// Global position of the front axle at `t = 0`, m (default: start of the approach).
-    pub start_x: f64,
-    /// Global position of the front axle at the end of the run, m (default: the last tyre has
-    /// left the last span and covered the departure length).
-    pub end_x: f64,
-    /// Lateral position of the vehicle's centre line on the deck, m from the deck's centre
-    /// line, positive to the left ([`CoupledSystem::with_lane_offset`]; 0 by default).
+    /// Lateral position of every vehicle's centre line on the deck, m from the deck's centre
+    /// line, positive to the left of its driving direction
+    /// ([`CoupledSystem::with_lane_offset`]; 0 by default).
     pub lane_offset_m: f64,
+    /// Highest natural frequency of any vehicle, Hz.
+    vehicle_fmax: f64,
+}
+
+/// Check the tyres of `vehicle` (its index in the traffic, for messages).
+fn check_tyres(vehicle: &LinearVehicle) -> Result<(), CouplingError> {
+    vehicle.validate()?;
+    if vehicle.tyres.is_empty() {
+        return Err(CouplingError::NoTyres);
+    }
+    for (index, c) in vehicle.tyres.iter().enumerate() {
+        let bad = |field, reason| CouplingError::Tyre {
+            index,
+            axle: c.axle.clone(),
+            field,
+            reason,
+        };
+        if !(c.offset_m.is_finite() && c.offset_m >= 0.0) {
+            return Err(bad(
+                "offset_m",
+                "must be zero or positive (metres behind the front axle)",
+            ));
+        }
+        if !(c.tyre_stiffness.is_finite() && c.tyre_stiffness > 0.0) {
+            return Err(bad("tyre_stiffness", "must be positive and finite"));
+        }
+        if !(c.tyre_damping.is_finite() && c.tyre_damping >= 0.0) {
+            return Err(bad("tyre_damping", "must be zero or positive and finite"));
+        }
+        if !(c.static_load_n.is_finite() && c.static_load_n >= 0.0) {
+            return Err(bad("static_load_n", "must be zero or positive and finite"));
+        }
+        if c.coupling.iter().any(|g| !g.is_finite()) {
+            return Err(bad("coupling", "must be finite"));
+        }
+    }
+    Ok(())
 }
 
 impl CoupledSystem {
@@ -89,55 +138,122 @@ impl CoupledSystem {
         profile: RoadProfile,
         speed: f64,
     ) -> Result<CoupledSystem, CouplingError> {
-        vehicle.validate()?;
-        if vehicle.tyres.is_empty() {
-            return Err(CouplingError::NoTyres);
-        }
-        for (index, c) in vehicle.tyres.iter().enumerate() {
-            let bad = |field, reason| CouplingError::Tyre {
-                index,
-                axle: c.axle.clone(),
-                field,
-                reason,
-            };
-            if !(c.offset_m.is_finite() && c.offset_m >= 0.0) {
-                return Err(bad(
-                    "offset_m",
-                    "must be zero or positive (metres behind the front axle)",
-                ));
-            }
-            if !(c.tyre_stiffness.is_finite() && c.tyre_stiffness > 0.0) {
-                return Err(bad("tyre_stiffness", "must be positive and finite"));
-            }
-            if !(c.tyre_damping.is_finite() && c.tyre_damping >= 0.0) {
-                return Err(bad("tyre_damping", "must be zero or positive and finite"));
-            }
-            if !(c.static_load_n.is_finite() && c.static_load_n >= 0.0) {
-                return Err(bad("static_load_n", "must be zero or positive and finite"));
-            }
-            if c.coupling.iter().any(|g| !g.is_finite()) {
-                return Err(bad("coupling", "must be finite"));
-            }
-        }
+        check_tyres(&vehicle)?;
         if !(speed.is_finite() && speed > 0.0) {
             return Err(CouplingError::Speed(speed));
         }
-        let max_off = vehicle.tyres.iter().map(|c| c.offset_m).fold(0.0, f64::max);
-        let start_x = -viaduct.approach_m;
-        let end_x = viaduct.bridge_length() + viaduct.departure_m + max_off;
-        Ok(CoupledSystem {
-            vehicle,
+        let (start, departure) = (-viaduct.approach_m, viaduct.departure_m);
+        CoupledSystem::with_traffic(
+            vec![(vehicle, Motion::constant(start, speed))],
             viaduct,
             profile,
-            speed,
-            start_x,
-            end_x,
+            departure,
+        )
+    }
+
+    /// Couple several vehicles to `viaduct`, each with its own motion. They share the bridge's
+    /// modal coordinates; their own coordinates are one composite vehicle, in the order given.
+    /// The run ends when every vehicle's part of it has ([`Member::end_time`]): its rear tyre
+    /// has covered `departure_m` beyond the end of the bridge it leaves by (the far end driving
+    /// forward, the first support driving backward), or it has stopped and settled. The road
+    /// (`viaduct`'s approach and departure, the profile) must reach every vehicle's start.
+    pub fn with_traffic(
+        vehicles: Vec<(LinearVehicle, Motion)>,
+        viaduct: Viaduct,
+        profile: RoadProfile,
+        departure_m: f64,
+    ) -> Result<CoupledSystem, CouplingError> {
+        if vehicles.is_empty() {
+            return Err(CouplingError::NoTraffic);
+        }
+        let bridge_f1 = viaduct
+            .blocks
+            .iter()
+            .map(|b| b.frequency_hz(1))
+            .fold(f64::INFINITY, f64::min);
+        let length = viaduct.bridge_length();
+        let (mut members, mut tyre_member) = (Vec::with_capacity(vehicles.len()), Vec::new());
+        let (mut dof, mut tyre) = (0, 0);
+        let mut vehicle_fmax = 0.0f64;
+        for (k, (v, m)) in vehicles.iter().enumerate() {
+            check_tyres(v)?;
+            let modes = v.modes().ok();
+            vehicle_fmax = vehicle_fmax.max(
+                modes
+                    .as_ref()
+                    .map_or(0.0, |m| m.frequencies_hz.last().copied().unwrap_or(0.0)),
+            );
+            let bad = |field, reason: &str| CouplingError::Motion {
+                vehicle: k + 1,
+                field,
+                reason: reason.to_string(),
+            };
+            if !m.start.is_finite() {
+                return Err(bad("start_m", "must be finite"));
+            }
+            if !(m.speed.is_finite() && m.speed >= 0.0) {
+                return Err(bad("speed_kmh", "must be zero or positive and finite"));
+            }
+            if !m.accel.is_finite() {
+                return Err(bad("accel_ms2", "must be finite"));
+            }
+            let rear = v.tyres.iter().map(|c| c.offset_m).fold(0.0, f64::max);
+            let front = v
+                .tyres
+                .iter()
+                .map(|c| c.offset_m)
+                .fold(f64::INFINITY, f64::min);
+            // The front axle's position when the rear tyre has covered the departure.
+            let exit = match m.direction {
+                Direction::Forward => length + departure_m + rear,
+                Direction::Backward => -departure_m - rear,
+            };
+            let d = match m.direction {
+                Direction::Forward => exit - m.start,
+                Direction::Backward => m.start - exit,
+            };
+            let end_time = match m.time_to_travel(d) {
+                Some(t) => t,
+                None => {
+                    let stop = m.stop_time().unwrap_or(0.0);
+                    let fv = modes
+                        .as_ref()
+                        .and_then(|s| s.frequencies_hz.first().copied())
+                        .unwrap_or(f64::INFINITY);
+                    stop + SETTLE_PERIODS / bridge_f1.min(fv)
+                }
+            };
+            members.push(Member {
+                name: v.name.clone(),
+                dofs: dof..dof + v.ndof(),
+                tyres: tyre..tyre + v.tyres.len(),
+                motion: *m,
+                length: rear,
+                front_offset: front,
+                end_time,
+            });
+            tyre_member.extend(std::iter::repeat_n(k, v.tyres.len()));
+            dof += v.ndof();
+            tyre += v.tyres.len();
+        }
+        let list: Vec<LinearVehicle> = vehicles.into_iter().map(|(v, _)| v).collect();
+        Ok(CoupledSystem {
+            vehicle: traffic::composite(&list),
+            traffic: Traffic {
+                members,
+                tyre_member,
+            },
+            viaduct,
+            profile,
             lane_offset_m: 0.0,
+            vehicle_fmax,
         })
     }
 
-    /// The vehicle driven in a lane `lane_offset_m` from the deck's centre line (positive to
-    /// the left): each wheel at `lane_offset_m + lateral_m`. Refused when not finite or when a
+    /// The vehicles driven in a lane `lane_offset_m` from the deck's centre line (positive to
+    /// the left of each one's driving direction): each wheel at `lane_offset_m + lateral_m` on
+    /// its vehicle's left, so a vehicle driving backward is on the other side of the deck's
+    /// centre line (the deck turned end for end). Refused when not finite or when a
     /// wheel would leave the wheel tracks a modal file's shapes are given along (they are
     /// interpolated between tracks, not extrapolated).
     pub fn with_lane_offset(mut self, lane_offset_m: f64) -> Result<CoupledSystem, CouplingError> {
@@ -174,22 +290,27 @@ impl CoupledSystem {
         Ok(self)
     }
 
-    /// Lateral position of tyre `i` on the deck, m from its centre line, positive to the left.
+    /// Lateral position of tyre `i` on the deck, m from its centre line, positive to the left
+    /// of the deck's forward direction (a vehicle driving backward has its left on the right).
     pub fn tyre_lateral(&self, i: usize) -> f64 {
-        self.lane_offset_m + self.vehicle.tyres[i].lateral_m
+        let y = self.lane_offset_m + self.vehicle.tyres[i].lateral_m;
+        match self.traffic.member_of(i).motion.direction {
+            Direction::Forward => y,
+            Direction::Backward => -y,
+        }
     }
 
-    /// The wheel track of tyre `i`'s road (0 left, 1 right).
+    /// The wheel track of tyre `i`'s road (0 its vehicle's left, 1 its right).
     pub fn tyre_track(&self, i: usize) -> usize {
         crate::bridge::profile::wheel_track(self.vehicle.tyres[i].lateral_m)
     }
 
-    /// Number of vehicle DOFs.
+    /// Number of vehicle DOFs (of all vehicles).
     pub fn vehicle_dofs(&self) -> usize {
         self.vehicle.ndof()
     }
 
-    /// Number of tyres.
+    /// Number of tyres (of all vehicles).
     pub fn tyres(&self) -> usize {
         self.vehicle.tyres.len()
     }
@@ -208,14 +329,102 @@ impl CoupledSystem {
                 .sum::<usize>()
     }
 
-    /// Duration of the run, s.
+    /// Duration of the run, s: until every vehicle's part of it has ended.
     pub fn duration(&self) -> f64 {
-        (self.end_x - self.start_x) / self.speed
+        self.traffic
+            .members
+            .iter()
+            .map(|m| m.end_time)
+            .fold(0.0, f64::max)
+    }
+
+    /// Highest speed of any vehicle over the run, m/s: what the time step and the retained
+    /// modes must resolve.
+    pub fn max_speed(&self) -> f64 {
+        self.traffic
+            .members
+            .iter()
+            .map(Member::max_speed)
+            .fold(0.0, f64::max)
+    }
+
+    /// The scenario field that sets the speed: `speed_kmh` for one vehicle, `traffic` for
+    /// several (messages name it).
+    pub fn speed_field(&self) -> &'static str {
+        if self.traffic.len() > 1 {
+            "traffic"
+        } else {
+            "speed_kmh"
+        }
     }
 
     /// Global position of tyre `i` at time `t`, m.
     pub fn tyre_position(&self, i: usize, t: f64) -> f64 {
-        self.start_x + self.speed * t - self.vehicle.tyres[i].offset_m
+        self.traffic
+            .member_of(i)
+            .tyre_x(self.vehicle.tyres[i].offset_m, t)
+    }
+
+    /// `dx/dt` of tyre `i` at time `t`, m/s (negative driving backward).
+    pub fn tyre_velocity(&self, i: usize, t: f64) -> f64 {
+        self.traffic.member_of(i).motion.velocity(t)
+    }
+
+    /// Initial displacements of every unknown: static equilibrium at `t = 0`. With no tyre
+    /// inside a span, the bridge is at rest and the vehicles in equilibrium on the profile
+    /// under their tyres ([`CoupledSystem::initial_vehicle_displacement`]); with a vehicle
+    /// already on the bridge, the static solution of the whole coupled system `K u = F`
+    /// (so that a vehicle standing on the deck does not drop onto it).
+    pub fn initial_displacement(&self) -> Vec<f64> {
+        let n = self.total_dofs();
+        if !self.starts_on_bridge() {
+            let mut u = vec![0.0; n];
+            u[..self.vehicle_dofs()].copy_from_slice(&self.initial_vehicle_displacement());
+            return u;
+        }
+        let (_, _, k, f) = self.dense_matrices(0.0);
+        let k = nalgebra::DMatrix::from_fn(n, n, |r, c| k[(r, c)]);
+        let f = nalgebra::DVector::from_fn(n, |r, _| f[(r, 0)]);
+        // K is positive definite (a vehicle without mechanism on springs over a bridge).
+        k.lu()
+            .solve(&f)
+            .map(|u| u.iter().copied().collect())
+            .unwrap_or_else(|| vec![0.0; n])
+    }
+
+    /// Whether a tyre stands inside the bridge (not on a support) at `t = 0`.
+    pub fn starts_on_bridge(&self) -> bool {
+        let l = self.viaduct.bridge_length();
+        (0..self.tyres()).any(|i| {
+            let x = self.tyre_position(i, 0.0);
+            x > 0.0 && x < l
+        })
+    }
+
+    /// The force of tyre `i` on the deck (compression positive) with displacements `u` and
+    /// velocities `v` of every unknown at time `t`:
+    /// `W_i + k_i (r_i + N_i.eta - g_i.q) + c_i (r_i' + N_i.eta' - g_i.q')`.
+    pub fn tyre_force(&self, i: usize, t: f64, u: &[f64], v: &[f64]) -> f64 {
+        let c = &self.vehicle.tyres[i];
+        let x = self.tyre_position(i, t);
+        let (r, slope) = self.profile.eval_track(x, self.tyre_track(i));
+        let (mut z, mut zd) = (0.0, 0.0);
+        if let Some((s, xl)) = self.viaduct.locate(x) {
+            let o = self.block_offset(s);
+            let blk = &self.viaduct.blocks[s];
+            let mut phi = vec![0.0; blk.modes()];
+            blk.shapes_at(xl, self.tyre_lateral(i), &mut phi);
+            for (j, p) in phi.iter().enumerate() {
+                z += p * u[o + j];
+                zd += p * v[o + j];
+            }
+        }
+        let nv = self.vehicle_dofs();
+        let gq: f64 = (0..nv).map(|a| c.coupling[a] * u[a]).sum();
+        let gv: f64 = (0..nv).map(|a| c.coupling[a] * v[a]).sum();
+        c.static_load_n
+            + c.tyre_stiffness * (r + z - gq)
+            + c.tyre_damping * (self.tyre_velocity(i, t) * slope + zd - gv)
     }
 
     /// Initial vehicle displacements: static equilibrium on the profile under the tyres at
@@ -249,12 +458,10 @@ impl CoupledSystem {
         q.iter().copied().collect()
     }
 
-    /// Highest vehicle natural frequency, Hz.
+    /// Highest vehicle natural frequency, Hz (of any vehicle: the composite's matrices are
+    /// block diagonal, so its frequencies are theirs).
     pub fn vehicle_max_frequency(&self) -> f64 {
-        self.vehicle
-            .modes()
-            .map(|m| m.frequencies_hz.last().copied().unwrap_or(0.0))
-            .unwrap_or(0.0)
+        self.vehicle_fmax
     }
 
     /// Per tyre at time `t`: `(block index, local x in m)`, or `None` off the bridge.
@@ -292,7 +499,7 @@ impl CoupledSystem {
         for (i, ct) in self.vehicle.tyres.iter().enumerate() {
             let x = self.tyre_position(i, t);
             let (r, slope) = self.profile.eval_track(x, self.tyre_track(i));
-            let rd = self.speed * slope;
+            let rd = self.tyre_velocity(i, t) * slope;
             // Full-length shape vector N_i (zero outside the block under the tyre).
             let mut nvec = vec![0.0; n];
             if let Some((sk, xl)) = self.viaduct.locate(x) {

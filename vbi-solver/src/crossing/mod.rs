@@ -1,5 +1,5 @@
-//! One vehicle crossing one viaduct: the scenario that describes it, the coupled system,
-//! its time integration and the responses (DAF per span, VAF).
+//! Vehicles crossing one viaduct: the scenario that describes it, the traffic, the coupled
+//! system, its time integration and the responses (DAF per span, VAF).
 
 pub mod coupling;
 pub mod history;
@@ -10,4 +10,6 @@ pub mod reactions;
 pub mod response;
 pub mod scenario;
 pub mod sections;
+pub mod static_search;
 pub mod torsion;
+pub mod traffic;

@@ -11,11 +11,15 @@ use crate::crossing::scenario::BridgeModel;
 use crate::study::Case;
 
 /// Columns of a sweep file.
-pub const HEADER: &str = "case,case_id,bridge_id,vehicle,static_loads,bridge,bridge_file,spans,span_length_m,mass_per_length_kg_m,flexural_rigidity_nm2,modes,damping_ratio,speed_kmh,hog_mm,hog_csv,roughness,roughness_joints,realization,seed,profile_csv,approach_m,departure_m,dt_s,static_method,span,daf,daf_deflection,max_total_moment_nm,max_static_moment_nm,max_total_deflection_m,max_static_deflection_m,max_abs_acceleration_ms2,error,study_id,study_cases";
+pub const HEADER: &str = "case,case_id,bridge_id,vehicle,static_loads,bridge,bridge_file,spans,span_length_m,mass_per_length_kg_m,flexural_rigidity_nm2,modes,damping_ratio,speed_kmh,hog_mm,hog_csv,roughness,roughness_joints,realization,seed,profile_csv,approach_m,departure_m,dt_s,static_method,span,daf,daf_deflection,max_total_moment_nm,max_static_moment_nm,max_total_deflection_m,max_static_deflection_m,max_abs_acceleration_ms2,error,study_id,study_cases,platoon,gap_m";
 
 /// The header before the bridge columns (`bridge_id`, `bridge`, `bridge_file`) and per-span
 /// properties: recognized only to say why such a file is refused.
 const HEADER_BEFORE_BRIDGES: &str = "case,case_id,vehicle,static_loads,spans,span_length_m,mass_per_length_kg_m,flexural_rigidity_nm2,modes,damping_ratio,speed_kmh,hog_mm,hog_csv,roughness,roughness_joints,realization,seed,profile_csv,approach_m,departure_m,dt_s,static_method,span,daf,daf_deflection,max_total_moment_nm,max_static_moment_nm,max_total_deflection_m,max_static_deflection_m,max_abs_acceleration_ms2,error,study_id,study_cases";
+
+/// The header before the traffic columns (`platoon`, `gap_m`): recognized only to say why
+/// such a file is refused.
+const HEADER_BEFORE_TRAFFIC: &str = "case,case_id,bridge_id,vehicle,static_loads,bridge,bridge_file,spans,span_length_m,mass_per_length_kg_m,flexural_rigidity_nm2,modes,damping_ratio,speed_kmh,hog_mm,hog_csv,roughness,roughness_joints,realization,seed,profile_csv,approach_m,departure_m,dt_s,static_method,span,daf,daf_deflection,max_total_moment_nm,max_static_moment_nm,max_total_deflection_m,max_static_deflection_m,max_abs_acceleration_ms2,error,study_id,study_cases";
 
 /// Why a file whose first line is `head` (not [`HEADER`]) is not a sweep file of this version.
 pub(super) fn header_mismatch(head: &str) -> String {
@@ -24,13 +28,17 @@ pub(super) fn header_mismatch(head: &str) -> String {
          bridge_file; mass, rigidity and damping of each span's own): its rows cannot say \
          what bridge they are. Run the study again into a new file"
             .into()
+    } else if head.trim_end() == HEADER_BEFORE_TRAFFIC {
+        "is a sweep file of an older vbi, without the traffic columns (platoon, gap_m). Run \
+         the study again into a new file"
+            .into()
     } else {
         "is not a sweep file of this version (its header differs)".into()
     }
 }
 
 /// Number of columns of [`HEADER`].
-pub const COLUMNS: usize = 36;
+pub const COLUMNS: usize = 38;
 /// Column of the case index.
 pub(super) const CASE: usize = 0;
 /// Column of the case identity.
@@ -49,6 +57,9 @@ pub(super) const ERROR: usize = 33;
 pub(super) const STUDY_ID: usize = 34;
 /// Column of the number of cases of the study.
 pub(super) const STUDY_CASES: usize = 35;
+/// The traffic columns, appended after the study's: the platoon's vehicle count and gap
+/// (empty without a platoon).
+pub(super) const TRAFFIC: std::ops::Range<usize> = 36..38;
 
 /// The study a row belongs to: its identity (a hash of every case identity in grid order) and
 /// its number of cases, so that `merge` can tell shards of one study and name missing cases.
@@ -133,13 +144,21 @@ pub(super) fn inputs(case: &Case, k: usize, dt: Option<f64>) -> Vec<String> {
     ]
 }
 
+/// The traffic columns of `case` ([`TRAFFIC`]).
+pub(super) fn traffic_inputs(case: &Case) -> [String; 2] {
+    match case.scenario.platoon {
+        Some(p) => [p.vehicles.to_string(), p.gap_m.to_string()],
+        None => [String::new(), String::new()],
+    }
+}
+
 /// Format one case's rows.
 pub fn rows(case: &Case, study: &StudyMark, dt: f64, spans: &[SpanResult]) -> String {
     let mut out = String::new();
     for r in spans {
         let _ = writeln!(
             out,
-            "{},{},{},{},{},{},{},{},,{},{}",
+            "{},{},{},{},{},{},{},{},,{},{},{}",
             inputs(case, r.index, Some(dt)).join(","),
             r.daf,
             r.daf_deflection,
@@ -150,6 +169,7 @@ pub fn rows(case: &Case, study: &StudyMark, dt: f64, spans: &[SpanResult]) -> St
             r.max_abs_acceleration,
             study.id,
             study.cases,
+            traffic_inputs(case).join(","),
         );
     }
     out
@@ -161,12 +181,13 @@ pub fn failed_rows(case: &Case, study: &StudyMark, reason: &str) -> String {
     for k in 1..=case.scenario.lengths().len() {
         let _ = writeln!(
             out,
-            "{}{},{},{},{}",
+            "{}{},{},{},{},{}",
             inputs(case, k, None).join(","),
             ",".repeat(RESULTS.len()),
             field_text(reason),
             study.id,
             study.cases,
+            traffic_inputs(case).join(","),
         );
     }
     out
@@ -332,5 +353,6 @@ mod tests {
             (h[ERROR], h[STUDY_ID], h[STUDY_CASES]),
             ("error", "study_id", "study_cases")
         );
+        assert_eq!(&h[TRAFFIC], ["platoon", "gap_m"]);
     }
 }
