@@ -154,6 +154,39 @@ impl SampledModes {
         }
     }
 
+    /// Slopes of every mode at `(x, y)` into `out` (length = modes): the derivative of the
+    /// cubic Hermite interpolant of [`SampledModes::shapes_at`], linear across tracks.
+    pub fn slopes_at(&self, x: f64, y: f64, out: &mut [f64]) {
+        let h = self.hermite(x);
+        let len = self.x[h.node + 1] - self.x[h.node];
+        let xi = h.xi;
+        // d/dx of the four Hermite weights.
+        let d = [
+            6.0 * (xi * xi - xi) / len,
+            1.0 - 4.0 * xi + 3.0 * xi * xi,
+            6.0 * (xi - xi * xi) / len,
+            3.0 * xi * xi - 2.0 * xi,
+        ];
+        let (m, nn) = (self.modes, self.x.len());
+        let node = |t: usize, n: usize| (t * nn + n) * m;
+        let on = |t: usize, j: usize| {
+            let (a, b) = (node(t, h.node) + j, node(t, h.node + 1) + j);
+            d[0] * self.w[a] + d[1] * self.slope[a] + d[2] * self.w[b] + d[3] * self.slope[b]
+        };
+        match self.track_weights(y) {
+            Some((t, lambda)) => {
+                for (j, o) in out.iter_mut().enumerate() {
+                    *o = (1.0 - lambda) * on(t, j) + lambda * on(t + 1, j);
+                }
+            }
+            None => {
+                for (j, o) in out.iter_mut().enumerate() {
+                    *o = on(0, j);
+                }
+            }
+        }
+    }
+
     /// Twist of every mode at `x`, rad per modal unit: the difference of the outermost tracks'
     /// shapes over their distance (the rotation of a straight cross-section); `None` without
     /// tracks.
@@ -196,6 +229,18 @@ impl SampledModes {
         for (j, o) in out.iter_mut().enumerate() {
             *o = (self.moment[b + j] - self.moment[a + j]) / len;
         }
+    }
+}
+
+/// `out[j-1] = scale j cos(j theta)` for `j = 1..`, from `cos theta` by the Chebyshev
+/// recurrence `cos((j+1) t) = 2 cos t cos(j t) - cos((j-1) t)`.
+fn cosine_series(cos: f64, scale: f64, out: &mut [f64]) {
+    let (mut prev, mut cur) = (1.0, cos);
+    for (j, v) in out.iter_mut().enumerate() {
+        *v = scale * (j + 1) as f64 * cur;
+        let next = 2.0 * cos * cur - prev;
+        prev = cur;
+        cur = next;
     }
 }
 
@@ -325,6 +370,29 @@ impl ModalBlock {
                     out.fill(0.0)
                 }
             }
+        }
+    }
+
+    /// Slopes `d phi_j / dx` at local position `x` and lateral position `y` into `out`, 1/(m
+    /// sqrt(kg)): the closed form `A (j pi / L) cos(j pi x / L)` on a sine block (times `y`
+    /// for its torsional rows), the slope of the cubic Hermite interpolant on a sampled one;
+    /// zero off the block. The tyre damper sees the deck's slope times the tyre's speed.
+    pub fn slopes_at(&self, x: f64, y: f64, out: &mut [f64]) {
+        if !(0.0..=self.length).contains(&x) {
+            out.fill(0.0);
+            return;
+        }
+        match &self.shape {
+            BlockShape::Sine(s) => {
+                let (bend, twist) = out.split_at_mut(s.modes());
+                let k = PI / self.length;
+                let c = (k * x).cos();
+                cosine_series(c, k * s.amplitude, bend);
+                if let Some(t) = &s.torsion {
+                    cosine_series(c, k * t.amplitude * y, twist);
+                }
+            }
+            BlockShape::Sampled(s) => s.slopes_at(x, y, out),
         }
     }
 

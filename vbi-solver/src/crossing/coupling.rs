@@ -15,8 +15,18 @@
 //!
 //! which is `eta'' + C_b eta' + K_b eta = -sum_i N_i F_i` with the tyre force on the deck
 //! `F_i = W_i + k_i (r_i + N_i.eta - g_i.q) + c_i (r_i' + N_i.eta' - g_i.q')` (compression
-//! positive). As in Appendix C, the deck velocity under a tyre is `N_i.eta'`; the convective part
-//! `v phi'(x_i).eta` is neglected (it vanishes with the tyre damping, zero in the paper).
+//! positive). The tyre damper works on the rate of the tyre's deflection, whose deck part is
+//! `d/dt w(x_i(t), t) = N_i.eta' + v_i N'_i.eta` (Fryba, *Vibration of Solids and Structures
+//! under Moving Loads*, 1999, Ch. 1: the total derivative under a moving point), with `v_i` the
+//! tyre's velocity along the deck and `N'_i = phi'(x_i)` the slopes of the shapes. Appendix C
+//! keeps `N_i.eta'` alone; the convective part `c_i v_i N'_i.eta` is included here: it adds
+//! `c_i v_i N_i N'_i^T` to the bridge's stiffness and `-c_i v_i g_i N'_i^T` to the vehicle's
+//! (not symmetric), and vanishes with the tyre damping, zero in the paper's vehicles.
+//!
+//! With [`Contact::Separating`] a tyre whose force would become tensile leaves the road: while
+//! in the air its force is zero (spring and damper), so the equations above hold with its
+//! `F_i = 0` instead of the tyre's law, and it lands when its deflection and the force it would
+//! carry are compressive again (see [`Contact`]).
 //!
 //! Each tyre runs at its own lateral position on the deck, `y_i = lane_offset + lateral_i` (m
 //! from the deck's centre line, positive to the left), and `N_i = phi(x_i, y_i)`: on a deck that
@@ -73,6 +83,22 @@ pub enum CouplingError {
     },
 }
 
+/// How a tyre touches the road.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum Contact {
+    /// A linear spring and damper glued to the road: the force may become tensile (the
+    /// paper's model; a tensile force is reported as a lift-off warning).
+    #[default]
+    Linear,
+    /// A tyre that carries no tension: when the force it would carry, `W + k d + c d'` with
+    /// `d` its deflection from static against the road surface (deck plus profile), falls
+    /// below zero it leaves the road and carries nothing, and it lands when both its spring
+    /// force `W + k d` and `W + k d + c d'` are compressive again (the no-tension tyre of
+    /// wheel-jump studies; without tyre damping both are the spring's force). Each change is
+    /// an event located inside the step, which is split there.
+    Separating,
+}
+
 /// Vehicles driving over a viaduct with a road profile: one vehicle at constant speed
 /// ([`CoupledSystem::new`]) or any traffic ([`CoupledSystem::with_traffic`]).
 #[derive(Clone, Debug)]
@@ -90,6 +116,8 @@ pub struct CoupledSystem {
     /// line, positive to the left of its driving direction
     /// ([`CoupledSystem::with_lane_offset`]; 0 by default).
     pub lane_offset_m: f64,
+    /// How the tyres touch the road ([`CoupledSystem::with_contact`]; `Linear` by default).
+    pub contact: Contact,
     /// Highest natural frequency of any vehicle, Hz.
     vehicle_fmax: f64,
 }
@@ -246,6 +274,7 @@ impl CoupledSystem {
             viaduct,
             profile,
             lane_offset_m: 0.0,
+            contact: Contact::Linear,
             vehicle_fmax,
         })
     }
@@ -288,6 +317,12 @@ impl CoupledSystem {
             }
         }
         Ok(self)
+    }
+
+    /// The tyres touching the road as `contact` says.
+    pub fn with_contact(mut self, contact: Contact) -> CoupledSystem {
+        self.contact = contact;
+        self
     }
 
     /// Lateral position of tyre `i` on the deck, m from its centre line, positive to the left
@@ -402,11 +437,12 @@ impl CoupledSystem {
     }
 
     /// The force of tyre `i` on the deck (compression positive) with displacements `u` and
-    /// velocities `v` of every unknown at time `t`:
-    /// `W_i + k_i (r_i + N_i.eta - g_i.q) + c_i (r_i' + N_i.eta' - g_i.q')`.
+    /// velocities `v` of every unknown at time `t`, as a linear tyre carries it:
+    /// `W_i + k_i (r_i + N_i.eta - g_i.q) + c_i (r_i' + N_i.eta' + v_i N'_i.eta - g_i.q')`.
     pub fn tyre_force(&self, i: usize, t: f64, u: &[f64], v: &[f64]) -> f64 {
         let c = &self.vehicle.tyres[i];
         let x = self.tyre_position(i, t);
+        let vel = self.tyre_velocity(i, t);
         let (r, slope) = self.profile.eval_track(x, self.tyre_track(i));
         let (mut z, mut zd) = (0.0, 0.0);
         if let Some((s, xl)) = self.viaduct.locate(x) {
@@ -418,13 +454,19 @@ impl CoupledSystem {
                 z += p * u[o + j];
                 zd += p * v[o + j];
             }
+            if c.tyre_damping != 0.0 {
+                blk.slopes_at(xl, self.tyre_lateral(i), &mut phi);
+                for (j, p) in phi.iter().enumerate() {
+                    zd += vel * p * u[o + j];
+                }
+            }
         }
         let nv = self.vehicle_dofs();
         let gq: f64 = (0..nv).map(|a| c.coupling[a] * u[a]).sum();
         let gv: f64 = (0..nv).map(|a| c.coupling[a] * v[a]).sum();
         c.static_load_n
             + c.tyre_stiffness * (r + z - gq)
-            + c.tyre_damping * (self.tyre_velocity(i, t) * slope + zd - gv)
+            + c.tyre_damping * (vel * slope + zd - gv)
     }
 
     /// Initial vehicle displacements: static equilibrium on the profile under the tyres at
@@ -500,15 +542,37 @@ impl CoupledSystem {
             let x = self.tyre_position(i, t);
             let (r, slope) = self.profile.eval_track(x, self.tyre_track(i));
             let rd = self.tyre_velocity(i, t) * slope;
-            // Full-length shape vector N_i (zero outside the block under the tyre).
+            // Full-length shape vector N_i and slopes N'_i (zero outside the block under
+            // the tyre; the slopes only where the tyre is damped).
             let mut nvec = vec![0.0; n];
+            let mut dvec = vec![0.0; n];
+            let g = &ct.coupling;
+            let (kt, cty) = (ct.tyre_stiffness, ct.tyre_damping);
             if let Some((sk, xl)) = self.viaduct.locate(x) {
                 let o = self.block_offset(sk);
                 let span = &self.viaduct.blocks[sk];
-                span.shapes_at(xl, self.tyre_lateral(i), &mut nvec[o..o + span.modes()]);
+                let y = self.tyre_lateral(i);
+                span.shapes_at(xl, y, &mut nvec[o..o + span.modes()]);
+                if cty != 0.0 {
+                    span.slopes_at(xl, y, &mut dvec[o..o + span.modes()]);
+                }
             }
-            let g = &ct.coupling;
-            let (kt, cty) = (ct.tyre_stiffness, ct.tyre_damping);
+            // The convective part of the damper, c_i v_i N'_i.eta in F_i: on the bridge's
+            // rows N_i F_i, on the vehicle's -g_i F_i.
+            let cv = cty * self.tyre_velocity(i, t);
+            if cv != 0.0 {
+                for b in nv..n {
+                    if dvec[b] == 0.0 {
+                        continue;
+                    }
+                    for a in nv..n {
+                        k[(a, b)] += cv * nvec[a] * dvec[b];
+                    }
+                    for a in 0..nv {
+                        k[(a, b)] -= cv * g[a] * dvec[b];
+                    }
+                }
+            }
             for a in 0..nv {
                 f[(a, 0)] += g[a] * (kt * r + cty * rd);
             }

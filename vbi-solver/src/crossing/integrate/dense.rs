@@ -1,5 +1,6 @@
 //! The plain dense reference: the whole coupled `(M, C, K, F)` assembled with faer and the full
-//! effective stiffness factored every step.
+//! effective stiffness factored every step (the convective tyre-damping term included, see
+//! [`CoupledSystem::dense_matrices`]; glued tyres only).
 
 use faer::linalg::solvers::Solve;
 
@@ -21,6 +22,15 @@ impl<'s> DenseStepper<'s> {
         nm: Newmark,
         dt: f64,
     ) -> Result<DenseStepper<'s>, IntegrationError> {
+        if sys.contact != crate::crossing::coupling::Contact::Linear {
+            return Err(IntegrationError::Parameter {
+                field: "contact",
+                value: dt,
+                reason: "the dense reference integrates glued tyres only (`Linear`); \
+                         `Separating` runs on the structured stepper"
+                    .into(),
+            });
+        }
         Ok(DenseStepper {
             sys,
             st: Common::new(sys, &nm, dt)?,

@@ -32,6 +32,13 @@
 //!   of other tyres there. Products with the tyre vectors then run over those chunks with no
 //!   masking, and `S = sum_groups Phi^T D^-1 Phi` comes out block diagonal.
 //!
+//! - Beyond the glued linear tyre ([`contact`](super::contact)): a damped tyre on the deck
+//!   adds its convective term `c_i v_i N'_i.eta` (the slopes of its group's shapes, `dphi`),
+//!   which makes the contact system unsymmetric; a tyre in the air ([`Contact::Separating`])
+//!   has its force fixed to zero. Either takes the dense LU over the lanes for that step.
+//!   With `Separating` every step is checked for a tyre that leaves or lands inside it: the
+//!   step is then redone in two parts split at the located instant ([`FastStepper::step`]).
+//!
 //! The public state ([`State`]) keeps the composite vehicle's own tyre order.
 
 use std::ops::Range;
@@ -39,10 +46,11 @@ use std::ops::Range;
 use nalgebra::DMatrix;
 
 use super::cholesky;
+use super::contact;
 use super::lanes::{LANES, add_combination, padded, sine_series, sub_products};
 use super::{Common, Consts, IntegrationError, Newmark, OFF_BRIDGE, State, Stepper};
 use crate::bridge::block::{BlockShape, Hermite, ModalBlock, SampledModes};
-use crate::crossing::coupling::CoupledSystem;
+use crate::crossing::coupling::{Contact, CoupledSystem};
 use crate::crossing::traffic::{Direction, Motion};
 
 /// Marker of a coupling row that is not a unit vector.
@@ -50,6 +58,20 @@ const DENSE: usize = usize::MAX;
 
 /// Marker of a tyre without a lane this step (its vehicle is off the bridge).
 const NO_LANE: usize = usize::MAX;
+
+/// Most times one step is split at a tyre leaving or landing; a step with more events (a tyre
+/// chattering on the surface) accepts its last part as it comes.
+const MAX_SPLITS: usize = 8;
+
+/// What a step changes beyond the common state, kept to redo the step split at an event.
+#[derive(Clone, Debug)]
+struct Snapshot {
+    st: Common,
+    sn: Vec<f64>,
+    cs: Vec<f64>,
+    herm: Vec<Hermite>,
+    tspan: Vec<usize>,
+}
 
 /// The tyres standing on one block during a step: lanes `first..end`.
 #[derive(Clone, Copy, Debug)]
@@ -200,6 +222,32 @@ pub struct FastStepper<'s> {
     col: Vec<f64>,
     rhs: Vec<f64>,
     e: Vec<f64>,
+    /// Whether tyres may leave the road ([`Contact::Separating`]), and whether a tyre is
+    /// damped (its convective term is formed).
+    separating: bool,
+    damped: bool,
+    /// Newmark parameters (to build the constants of a split step).
+    nm: Newmark,
+    /// Per tyre: its velocity along the deck, and the increment `p_i` that makes its total
+    /// force zero (in the air).
+    vx: Vec<f64>,
+    pfix: Vec<f64>,
+    /// Per group (when a tyre is damped), the slopes of the shapes at its damped tyres,
+    /// laid out as `phi`; per lane `c_i v_i / (k_i + a1 c_i)` and `N'_i.eta`.
+    dphi: Vec<f64>,
+    bconv: Vec<f64>,
+    nconv: Vec<f64>,
+    /// One column of slopes.
+    scol: Vec<f64>,
+    /// The dense contact system of a step with a tyre in the air or damped on the deck.
+    ef: Vec<f64>,
+    /// Per tyre (composite order), the contact indicator `min(W + k d, W + k d + c d')` at the
+    /// start and at the end of the step: it changes sign when the tyre leaves or lands.
+    h_prev: Vec<f64>,
+    h_now: Vec<f64>,
+    /// Inside a split step: its end time, and exact phases for every vehicle.
+    t_end: Option<f64>,
+    snap: Option<Box<Snapshot>>,
 }
 
 impl<'s> FastStepper<'s> {
@@ -250,7 +298,33 @@ impl<'s> FastStepper<'s> {
             order.iter().map(|&i| f(&veh.tyres[i])).collect()
         };
         let h0 = Hermite::at(0, 0.0, 1.0, 0.0);
+        let separating = sys.contact == Contact::Separating;
+        let damped = veh.tyres.iter().any(|c| c.tyre_damping != 0.0);
+        let snap = separating.then(|| {
+            Box::new(Snapshot {
+                st: st.clone(),
+                sn: vec![0.0; nt],
+                cs: vec![0.0; nt],
+                herm: vec![h0; nt],
+                tspan: vec![OFF_BRIDGE; nt],
+            })
+        });
+        let dense_ws = if separating || damped { nt * nt } else { 0 };
         Ok(FastStepper {
+            separating,
+            damped,
+            nm,
+            vx: vec![0.0; nt],
+            pfix: vec![0.0; nt],
+            dphi: vec![0.0; if damped { slots * maxm * ntp } else { 0 }],
+            bconv: vec![0.0; ntp],
+            nconv: vec![0.0; ntp],
+            scol: vec![0.0; maxm],
+            ef: vec![0.0; dense_ws],
+            h_prev: st.force.clone(),
+            h_now: st.force.clone(),
+            t_end: None,
+            snap,
             sys,
             nv: sys.vehicle_dofs(),
             nt,
@@ -337,6 +411,7 @@ impl<'s> FastStepper<'s> {
     /// exactly at the next step. Used by `batch::prefix_viaducts`.
     pub fn set_state(&mut self, state: &State<'_>) -> Result<(), IntegrationError> {
         self.st.set(state)?;
+        self.h_prev.copy_from_slice(state.tyre_forces);
         self.tspan.fill(OFF_BRIDGE);
         self.forget_lanes();
         Ok(())
@@ -363,6 +438,7 @@ impl<'s> FastStepper<'s> {
             });
         }
         self.st.set(&from.state())?;
+        self.h_prev.copy_from_slice(&from.h_prev);
         self.sn.copy_from_slice(&from.sn);
         self.cs.copy_from_slice(&from.cs);
         self.tspan.copy_from_slice(&from.tspan);
@@ -667,7 +743,61 @@ impl Stepper for FastStepper<'_> {
         self.st.state()
     }
 
+    /// One step. With [`Contact::Separating`] the step is checked for a tyre whose contact
+    /// indicator changed sign (a tyre that left or landed): it is then redone from its start,
+    /// to the instant located by [`contact::crossing_fraction`] with the old contact set and
+    /// on from there with the new one, and the rest checked again (at most [`MAX_SPLITS`]
+    /// times). A step without an event is the step `Linear` takes, bit for bit.
     fn step(&mut self) -> Result<(), IntegrationError> {
+        if !self.separating {
+            return self.advance_any();
+        }
+        let (t0, dt) = (self.st.time, self.st.c.dt);
+        let n = self.st.step;
+        let t1 = (n + 1) as f64 * dt;
+        self.save();
+        self.advance_any()?;
+        let mut event = self.first_event();
+        let mut ta = t0;
+        let mut splits = 0;
+        while let Some(theta) = event {
+            if splits == MAX_SPLITS {
+                break;
+            }
+            splits += 1;
+            // Back to `ta`, on to the event with the old contact set, and the tyres toggled.
+            self.restore();
+            let tm = ta + theta * (t1 - ta);
+            if tm - ta > 1e-9 * dt {
+                self.substep(tm)?;
+                self.add_air_time(tm - ta);
+            }
+            let hits: Vec<usize> = self.events(theta + 1e-9).collect();
+            for i in hits {
+                self.st.airborne[i] = !self.st.airborne[i];
+            }
+            self.h_prev.copy_from_slice(&self.h_now);
+            ta = tm;
+            self.save();
+            self.substep(t1)?;
+            event = self.first_event();
+        }
+        self.add_air_time(t1 - ta);
+        // A tyre still on the wrong side after the last split changes at the end of the step.
+        let late: Vec<usize> = self.events(1.0).collect();
+        for i in late {
+            self.st.airborne[i] = !self.st.airborne[i];
+        }
+        self.st.step = n + 1;
+        self.st.time = t1;
+        self.h_prev.copy_from_slice(&self.h_now);
+        Ok(())
+    }
+}
+
+impl FastStepper<'_> {
+    /// [`FastStepper::advance`] in the build the CPU runs.
+    fn advance_any(&mut self) -> Result<(), IntegrationError> {
         #[cfg(target_arch = "x86_64")]
         if self.wide {
             // SAFETY: `wide` is set only when the CPU reports AVX2 (`FastStepper::new`).
@@ -675,9 +805,100 @@ impl Stepper for FastStepper<'_> {
         }
         self.advance()
     }
-}
 
-impl FastStepper<'_> {
+    /// The tyres whose indicator crossed zero in the step just taken at a fraction of it up
+    /// to `theta`: in contact with a negative indicator, or in the air with a positive one.
+    fn events(&self, theta: f64) -> impl Iterator<Item = usize> + '_ {
+        (0..self.nt).filter(move |&i| {
+            let (h0, h1) = (self.h_prev[i], self.h_now[i]);
+            let changed = if self.st.airborne[i] {
+                h1 > 0.0
+            } else {
+                h1 < 0.0
+            };
+            changed && contact::crossing_fraction(h0, h1) <= theta
+        })
+    }
+
+    /// The earliest event of the step just taken, as a fraction of it.
+    fn first_event(&self) -> Option<f64> {
+        self.events(1.0)
+            .map(|i| contact::crossing_fraction(self.h_prev[i], self.h_now[i]))
+            .min_by(f64::total_cmp)
+    }
+
+    /// Add `dt` to the time in the air of every tyre in the air.
+    fn add_air_time(&mut self, dt: f64) {
+        for (t, &a) in self.st.air_time.iter_mut().zip(&self.st.airborne) {
+            if a {
+                *t += dt;
+            }
+        }
+    }
+
+    /// Keep the state at the start of a (part of a) step.
+    fn save(&mut self) {
+        let s = self.snap.as_mut().expect("a separating stepper keeps snapshots");
+        s.st.copy_from(&self.st);
+        s.sn.copy_from_slice(&self.sn);
+        s.cs.copy_from_slice(&self.cs);
+        s.herm.copy_from_slice(&self.herm);
+        s.tspan.copy_from_slice(&self.tspan);
+    }
+
+    /// Go back to the state kept by [`FastStepper::save`].
+    fn restore(&mut self) {
+        let s = self.snap.as_ref().expect("a separating stepper keeps snapshots");
+        self.st.copy_from(&s.st);
+        self.sn.copy_from_slice(&s.sn);
+        self.cs.copy_from_slice(&s.cs);
+        self.herm.copy_from_slice(&s.herm);
+        self.tspan.copy_from_slice(&s.tspan);
+        self.forget_lanes();
+    }
+
+    /// A part of a step, from the current time to `tb`: the Newmark constants, the modal
+    /// factors and each vehicle's products for its length (rebuilt: events are rare), exact
+    /// phases. The step count is left as it was.
+    fn substep(&mut self, tb: f64) -> Result<(), IntegrationError> {
+        let main = self.st.c;
+        let c = Consts::new(&self.nm, tb - self.st.time);
+        let sys = self.sys;
+        let mut dinv = self.dinv.clone();
+        for (s, &o) in sys.viaduct.blocks.iter().zip(&self.offs) {
+            for j in 0..s.modes() {
+                let cj = 2.0 * s.zeta[j] * s.omega[j];
+                dinv[o + j] = 1.0 / (s.omega[j] * s.omega[j] + c.a0 + c.a1 * cj);
+            }
+        }
+        let mut units = Vec::with_capacity(self.units.len());
+        for (k, u) in self.units.iter().enumerate() {
+            let mut sub = Unit::new(
+                sys,
+                &c,
+                &sys.traffic.members[k],
+                &self.order[u.tyres.clone()],
+                u.tyres.clone(),
+            )?;
+            sub.steps = u.steps;
+            sub.steady = false;
+            units.push(sub);
+        }
+        std::mem::swap(&mut self.dinv, &mut dinv);
+        std::mem::swap(&mut self.units, &mut units);
+        self.st.c = c;
+        self.t_end = Some(tb);
+        let step = self.st.step;
+        let done = self.advance_any();
+        std::mem::swap(&mut self.dinv, &mut dinv);
+        std::mem::swap(&mut self.units, &mut units);
+        self.st.c = main;
+        self.t_end = None;
+        self.st.step = step;
+        self.forget_lanes();
+        done
+    }
+
     /// [`FastStepper::advance`] compiled for AVX2: the lane kernels inlined into it run on
     /// 256-bit registers, one instruction a chunk. Same operations in the same order as the
     /// portable build (no fused multiply-add), so the results are bit-identical.
@@ -746,7 +967,22 @@ impl FastStepper<'_> {
             col,
             rhs,
             e,
+            separating,
+            damped,
+            nm: _,
+            vx,
+            pfix,
+            dphi,
+            bconv,
+            nconv,
+            scol,
+            ef,
+            h_prev: _,
+            h_now,
+            t_end,
+            snap: _,
         } = self;
+        let (separating, damped) = (*separating, *damped);
         let sys: &CoupledSystem = sys;
         let (nv, nt, ntp) = (*nv, *nt, *ntp);
         // Per-tyre arrays cut to `nt` so that the tyre loops need no bounds checks.
@@ -769,7 +1005,7 @@ impl FastStepper<'_> {
             a0,
             a1,
         } = st.c;
-        let t1 = (st.step + 1) as f64 * dt;
+        let t1 = t_end.unwrap_or((st.step + 1) as f64 * dt);
         let via = &sys.viaduct;
         let nb = via.blocks.len();
         let length = via.bridge_length();
@@ -832,6 +1068,7 @@ impl FastStepper<'_> {
                 }
                 let oi = order[i];
                 x[i] = xi;
+                vx[i] = vel;
                 st.cx[oi] = xi;
                 st.cblock[oi] = s;
                 let (ri, slope) = if s == OFF_BRIDGE {
@@ -975,6 +1212,33 @@ impl FastStepper<'_> {
                 ),
             }
         }
+        // Slopes of the shapes at the damped tyres on the deck, and their convective factors
+        // c_i v_i / (k_i + a1 c_i).
+        let mut convective = false;
+        if damped {
+            bconv.fill(0.0);
+            for (k, gr) in groups.iter().enumerate() {
+                let l = gr.lanes();
+                for j in 0..gr.modes {
+                    let row = k * block + j * ntp;
+                    dphi[row + l.start..row + l.end].fill(0.0);
+                }
+                let blk = &via.blocks[gr.block];
+                for a in gr.first..gr.end {
+                    let i = slot[a];
+                    if ct[i] == 0.0 || vx[i] == 0.0 {
+                        continue;
+                    }
+                    blk.slopes_at(x[i] - blk.start, lat[i], &mut scol[..gr.modes]);
+                    for (j, &sj) in scol[..gr.modes].iter().enumerate() {
+                        dphi[k * block + j * ntp + a] = sj;
+                    }
+                    bconv[a] = ct[i] * vx[i] / (kt[i] + a1 * ct[i]);
+                    convective = true;
+                }
+            }
+        }
+
         // Group k's blocks from its first lane: row j at `j * ntp`.
         let shapes = |k: usize, l: &Range<usize>| &phi[k * block + l.start..(k + 1) * block];
         let scaled = |k: usize, l: &Range<usize>| &psi[k * block + l.start..(k + 1) * block];
@@ -1036,6 +1300,10 @@ impl FastStepper<'_> {
                     l => ny[l],
                 };
                 d[i] = kt[i] * r[i] + ct[i] * (rd[i] - nyi);
+                if separating {
+                    // In the air: the total force W + F, F = d + c g.y + p, is zero.
+                    pfix[i] = -(w[i] + d[i] + ct[i] * gq[i]);
+                }
                 if lane[i] != NO_LANE {
                     load[lane[i]] = w[i] + d[i] + ct[i] * gq[i];
                 }
@@ -1119,8 +1387,46 @@ impl FastStepper<'_> {
                 );
             }
         }
+        // A damped tyre's convective term (row i: + b_i N'_i.(gb - psi p)) or a tyre in the air
+        // (p_i fixed): the full system over the lanes, by LU.
+        let air = separating && slot.iter().any(|&i| st.airborne[order[i]]);
         let solved = match on {
             0 => true,
+            _ if convective || air => {
+                let ef = &mut ef[..on * on];
+                contact::full_from_lower(e, ntp, on, |a| if one { 0 } else { first[a] }, ef);
+                if convective {
+                    for (k, gr) in groups.iter().enumerate() {
+                        for a in gr.first..gr.end {
+                            let b = bconv[a];
+                            if b == 0.0 {
+                                continue;
+                            }
+                            let slope = |j: usize| dphi[k * block + j * ntp + a];
+                            let mut dg = 0.0;
+                            for j in 0..gr.modes {
+                                dg += slope(j) * gb[gr.off + j];
+                            }
+                            rhs[a] += b * dg;
+                            for c in gr.first..gr.end {
+                                let mut sp = 0.0;
+                                for j in 0..gr.modes {
+                                    sp += slope(j) * psi[k * block + j * ntp + c];
+                                }
+                                ef[a * on + c] += b * sp;
+                            }
+                        }
+                    }
+                }
+                if air {
+                    for (a, &i) in slot.iter().enumerate() {
+                        if st.airborne[order[i]] {
+                            contact::fix(ef, on, on, rhs, a, pfix[i]);
+                        }
+                    }
+                }
+                contact::lu_solve(ef, rhs, on)
+            }
             _ if one => cholesky::solve(e, ntp, rhs, on),
             _ => cholesky::solve_envelope(e, ntp, rhs, &first[..on]),
         };
@@ -1139,6 +1445,14 @@ impl FastStepper<'_> {
             u.e.copy_from_slice(&u.p0);
             for (h, g) in u.rhs.iter_mut().zip(&gq[u.tyres.clone()]) {
                 *h = -g;
+            }
+            if separating {
+                for i in u.tyres.clone() {
+                    if st.airborne[order[i]] {
+                        let k = i - u.tyres.start;
+                        contact::fix(&mut u.e, u.ntp, ntu, &mut u.rhs, k, pfix[i]);
+                    }
+                }
             }
             if !cholesky::solve(&mut u.e, u.ntp, &mut u.rhs, ntu) {
                 return Err(IntegrationError::NotPositiveDefinite { time: t1 });
@@ -1211,6 +1525,22 @@ impl FastStepper<'_> {
             add_combination(&mut ny[l.clone()], shapes(k, &l), ntp, &st.u[m.clone()]);
             add_combination(&mut nyd[l.clone()], shapes(k, &l), ntp, &st.v[m]);
         }
+        // The convective rate v_i N'_i.eta under the damped tyres.
+        if convective {
+            nconv.fill(0.0);
+            for (k, gr) in groups.iter().enumerate() {
+                for a in gr.first..gr.end {
+                    if bconv[a] == 0.0 {
+                        continue;
+                    }
+                    let mut s = 0.0;
+                    for j in 0..gr.modes {
+                        s += dphi[k * block + j * ntp + a] * st.u[gr.off + j];
+                    }
+                    nconv[a] = vx[slot[a]] * s;
+                }
+            }
+        }
         for u in units.iter() {
             if !u.live {
                 continue;
@@ -1219,12 +1549,24 @@ impl FastStepper<'_> {
             tyre_tops(&mut gq[t.clone()], &u.gunit, &u.g, &st.u[u.dofs.clone()]);
             tyre_tops(&mut gv[t.clone()], &u.gunit, &u.g, &st.v[u.dofs.clone()]);
             for i in t {
-                let (nyi, nydi) = match lane[i] {
+                let (nyi, mut nydi) = match lane[i] {
                     NO_LANE => (0.0, 0.0),
                     l => (ny[l], nyd[l]),
                 };
-                st.force[order[i]] =
+                if convective && lane[i] != NO_LANE {
+                    nydi += nconv[lane[i]];
+                }
+                let oi = order[i];
+                st.force[oi] =
                     w[i] + kt[i] * (r[i] + nyi - gq[i]) + ct[i] * (rd[i] + nydi - gv[i]);
+                if separating {
+                    // The force it would carry in contact, and its spring's part.
+                    let spring = w[i] + kt[i] * (r[i] + nyi - gq[i]);
+                    h_now[oi] = spring.min(st.force[oi]);
+                    if st.airborne[oi] {
+                        st.force[oi] = 0.0;
+                    }
+                }
             }
         }
         st.time = t1;

@@ -33,6 +33,7 @@
 #![allow(clippy::needless_range_loop)]
 
 mod cholesky;
+mod contact;
 mod dense;
 mod fast;
 mod lanes;
@@ -44,6 +45,8 @@ use kane_core::digits::Sig;
 
 use crate::bridge::block::{BlockShape, ModalBlock};
 use crate::crossing::coupling::CoupledSystem;
+#[cfg(doc)]
+use crate::crossing::coupling::Contact;
 
 /// Newmark-beta parameters.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -402,6 +405,12 @@ pub struct State<'a> {
     pub tyre_block: &'a [usize],
     /// Which blocks are integrated (reached and not retired).
     pub block_active: &'a [bool],
+    /// Per tyre, whether it is in the air ([`Contact::Separating`]; always false with
+    /// `Linear`).
+    pub tyre_airborne: &'a [bool],
+    /// Per tyre, the time it has spent in the air since the start, s (the instants it left
+    /// and landed located inside their steps).
+    pub tyre_air_time: &'a [f64],
 }
 
 /// Marker in [`State::tyre_span`] for a tyre off the bridge.
@@ -464,6 +473,9 @@ struct Common {
     /// Which blocks are integrated, and which spans belong to an active block.
     active: Vec<bool>,
     span_active: Vec<bool>,
+    /// Per tyre (the composite vehicle's order): in the air, and the time spent there.
+    airborne: Vec<bool>,
+    air_time: Vec<f64>,
 }
 
 impl Common {
@@ -485,6 +497,8 @@ impl Common {
             cspan: vec![OFF_BRIDGE; t],
             active: vec![false; sys.viaduct.blocks.len()],
             span_active: vec![false; sys.viaduct.len()],
+            airborne: vec![false; t],
+            air_time: vec![0.0; t],
         };
         // Initial tyre forces: static equilibrium, bridge at rest (tyres on a rigid approach),
         // or from the coupled static state when a vehicle stands on the bridge.
@@ -537,7 +551,27 @@ impl Common {
             span_active: &self.span_active,
             tyre_block: &self.cblock,
             block_active: &self.active,
+            tyre_airborne: &self.airborne,
+            tyre_air_time: &self.air_time,
         }
+    }
+
+    /// Copy `o` (of the same system) into this one without allocating.
+    fn copy_from(&mut self, o: &Common) {
+        self.c = o.c;
+        self.time = o.time;
+        self.step = o.step;
+        self.u.copy_from_slice(&o.u);
+        self.v.copy_from_slice(&o.v);
+        self.a.copy_from_slice(&o.a);
+        self.force.copy_from_slice(&o.force);
+        self.cx.copy_from_slice(&o.cx);
+        self.cblock.copy_from_slice(&o.cblock);
+        self.cspan.copy_from_slice(&o.cspan);
+        self.active.copy_from_slice(&o.active);
+        self.span_active.copy_from_slice(&o.span_active);
+        self.airborne.copy_from_slice(&o.airborne);
+        self.air_time.copy_from_slice(&o.air_time);
     }
 
     /// Copy `state` (from a system with the same vehicle whose first spans equal these).
@@ -571,6 +605,10 @@ impl Common {
         self.cblock.copy_from_slice(state.tyre_block);
         self.active.copy_from_slice(&state.block_active[..ns]);
         self.span_active.copy_from_slice(&state.span_active[..nk]);
+        if state.tyre_airborne.len() == self.airborne.len() {
+            self.airborne.copy_from_slice(state.tyre_airborne);
+            self.air_time.copy_from_slice(state.tyre_air_time);
+        }
         Ok(())
     }
 
