@@ -576,7 +576,12 @@ pub struct TyreForces {
     pub max_force_n: f64,
     /// Whether the force became tensile: the linear model then holds the tyre glued to the
     /// road, which a real tyre is not, so the response after that instant is not physical.
+    /// Always false with separating tyres (`Contact::Separating`), which leave the road.
     pub lift_off: bool,
+    /// With separating tyres, the time the tyre spent in the air over the run, s (its leaving
+    /// and landing located inside their steps); `None` with glued ones.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub time_in_air_s: Option<f64>,
 }
 
 /// Result of a crossing.
@@ -990,6 +995,8 @@ fn drive<S: Stepper + ?Sized>(
             }
         })
         .collect();
+    let separating = sys.contact == crate::crossing::coupling::Contact::Separating;
+    let air = stepper.state().tyre_air_time.to_vec();
     let tyres = sys
         .vehicle
         .tyres
@@ -1002,7 +1009,8 @@ fn drive<S: Stepper + ?Sized>(
             static_load_n: c.static_load_n,
             min_force_n: pk.force_min[i],
             max_force_n: pk.force_max[i],
-            lift_off: pk.force_min[i] < 0.0,
+            lift_off: !separating && pk.force_min[i] < 0.0,
+            time_in_air_s: separating.then(|| air[i]),
         })
         .collect();
     let torsion = match (&twist, &pk.torsion) {

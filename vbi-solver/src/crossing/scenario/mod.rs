@@ -19,7 +19,7 @@ use crate::bridge::profile::{
 };
 use crate::bridge::span::{Damping, Span, Torsion};
 use crate::bridge::viaduct::{Viaduct, ViaductError, elements_per_span};
-use crate::crossing::coupling::{CoupledSystem, CouplingError};
+use crate::crossing::coupling::{Contact, CoupledSystem, CouplingError};
 use crate::crossing::integrate::Newmark;
 use crate::crossing::response::{CrossingOptions, StaticMethod};
 use crate::crossing::torsion::DeckGirders;
@@ -142,6 +142,10 @@ pub struct Scenario {
     /// A platoon of copies of `vehicle` at `speed_kmh` (exclusive with `traffic`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub platoon: Option<Platoon>,
+    /// How the tyres touch the road: `Linear` (glued springs and dampers, the paper's) or
+    /// `Separating` (a tyre that would carry tension leaves the road and lands again).
+    #[serde(skip_serializing_if = "is_linear_contact")]
+    pub contact: Contact,
 }
 
 /// One vehicle of a scenario's `traffic`.
@@ -181,6 +185,10 @@ pub struct Platoon {
 
 fn is_zero(v: &f64) -> bool {
     *v == 0.0
+}
+
+fn is_linear_contact(c: &Contact) -> bool {
+    *c == Contact::Linear
 }
 
 fn is_same_road(t: &RoughnessTracks) -> bool {
@@ -264,6 +272,7 @@ impl Default for Scenario {
             sections_m: None,
             traffic: None,
             platoon: None,
+            contact: Contact::Linear,
         }
     }
 }
@@ -533,7 +542,8 @@ impl Scenario {
             let v = self.viaduct()?;
             let p = self.profile(&v)?;
             return Ok(CoupledSystem::new(vehicle, v, p, self.speed_ms())?
-                .with_lane_offset(self.lane_offset_m)?);
+                .with_lane_offset(self.lane_offset_m)?
+                .with_contact(self.contact));
         }
         let members = self.traffic_members(vehicle)?;
         // The approach and the departure extend to every vehicle's start.
@@ -554,7 +564,8 @@ impl Scenario {
         let p = road.profile(&v)?;
         Ok(
             CoupledSystem::with_traffic(members, v, p, self.departure_m)?
-                .with_lane_offset(self.lane_offset_m)?,
+                .with_lane_offset(self.lane_offset_m)?
+                .with_contact(self.contact),
         )
     }
 
