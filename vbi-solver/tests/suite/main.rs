@@ -5,6 +5,7 @@
 
 mod closed_forms;
 mod common;
+mod contact;
 mod continuous;
 mod daf;
 mod fast_vs_dense;

@@ -787,6 +787,9 @@ impl Stepper for FastStepper<'_> {
         let late: Vec<usize> = self.events(1.0).collect();
         for i in late {
             self.st.airborne[i] = !self.st.airborne[i];
+            if self.st.airborne[i] {
+                self.st.force[i] = 0.0;
+            }
         }
         self.st.step = n + 1;
         self.st.time = t1;

@@ -1,0 +1,455 @@
+//! Contact beyond the glued linear tyre: separating tyres against an independent event-driven
+//! quarter car, and the convective tyre-damping term against an independent modal solution,
+//! both written here.
+
+use crate::common;
+
+use std::f64::consts::PI;
+
+use kane_core::numeric::{LinearVehicle, Tyre};
+use nalgebra::DMatrix;
+use vbi_solver::bridge::profile::{IsoClass, RoadProfile, Table};
+use vbi_solver::bridge::span::{Damping, Span};
+use vbi_solver::bridge::viaduct::Viaduct;
+use vbi_solver::crossing::coupling::{Contact, CoupledSystem};
+use vbi_solver::crossing::integrate::{DenseStepper, FastStepper, Newmark, Stepper};
+use vbi_solver::crossing::scenario::Scenario;
+
+/// One classical Runge-Kutta step of `f` from `(t, s)` over `h`.
+fn rk4_step(f: &dyn Fn(f64, &[f64], &mut [f64]), t: f64, s: &[f64], h: f64) -> Vec<f64> {
+    let n = s.len();
+    let (mut k1, mut k2, mut k3, mut k4) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    let add = |a: &[f64], k: &[f64], c: f64| -> Vec<f64> {
+        a.iter().zip(k).map(|(a, k)| a + c * k).collect()
+    };
+    f(t, s, &mut k1);
+    f(t + 0.5 * h, &add(s, &k1, 0.5 * h), &mut k2);
+    f(t + 0.5 * h, &add(s, &k2, 0.5 * h), &mut k3);
+    f(t + h, &add(s, &k3, h), &mut k4);
+    (0..n)
+        .map(|a| s[a] + h / 6.0 * (k1[a] + 2.0 * k2[a] + 2.0 * k3[a] + k4[a]))
+        .collect()
+}
+
+// ---------------------------------------------------------------------------------------
+// Separating tyres: a quarter car thrown off a bump on the rigid approach.
+
+/// Quarter car: body (mass MB) on a suspension (KS, CS) over an axle (MA) on an undamped tyre
+/// (KT); its tyre carries the static load of both masses.
+const MB: f64 = 4000.0;
+const MA: f64 = 700.0;
+const KS: f64 = 4.0e5;
+const CS: f64 = 1.0e4;
+const KT: f64 = 1.75e6;
+/// Speed, m/s, and the start of the vehicle (the start of the approach).
+const VQ: f64 = 20.0;
+const X0: f64 = -30.0;
+/// A trapezoidal bump on the approach: up 50 mm over 0.4 m from x = -20 m, flat for 0.4 m,
+/// down over 0.4 m (its kinks at 0.5, 0.52, 0.54 and 0.56 s, on both time grids).
+const BUMP: [(f64, f64); 4] = [(-20.0, 0.0), (-19.6, 0.05), (-19.2, 0.05), (-18.8, 0.0)];
+
+fn bouncing_quarter_car() -> LinearVehicle {
+    LinearVehicle {
+        name: "bouncing-quarter-car".into(),
+        dofs: vec!["body.bounce".into(), "axle.bounce".into()],
+        mass: DMatrix::from_row_slice(2, 2, &[MB, 0.0, 0.0, MA]),
+        damping: DMatrix::from_row_slice(2, 2, &[CS, -CS, -CS, CS]),
+        stiffness: DMatrix::from_row_slice(2, 2, &[KS, -KS, -KS, KS + KT]),
+        tyres: vec![Tyre {
+            axle: "axle".into(),
+            dof: Some(1),
+            coupling: vec![0.0, 1.0],
+            offset_m: 0.0,
+            lateral_m: 0.0,
+            tyre_stiffness: KT,
+            tyre_damping: 0.0,
+            static_load_n: (MB + MA) * common::G,
+        }],
+    }
+}
+
+/// The road under the tyre at time `t`: elevation and its rate.
+fn bump(t: f64) -> (f64, f64) {
+    let x = X0 + VQ * t;
+    for w in BUMP.windows(2) {
+        let ((xa, ya), (xb, yb)) = (w[0], w[1]);
+        if x >= xa && x < xb {
+            let s = (yb - ya) / (xb - xa);
+            return (ya + s * (x - xa), s * VQ);
+        }
+    }
+    (0.0, 0.0)
+}
+
+/// The event-driven reference: state `[zb, zb', za, za']` from static equilibrium, the tyre
+/// force `W + KT (r - za)` while in contact and zero in the air; the contact changes where
+/// that force crosses zero, located by bisection on the RK4 step. Returns the force at every
+/// multiple of `h` and the instants of the changes.
+fn event_driven(t_end: f64, h: f64) -> (Vec<f64>, Vec<f64>) {
+    let w = (MB + MA) * common::G;
+    let spring = |t: f64, s: &[f64]| w + KT * (bump(t).0 - s[2]);
+    let eom = |contact: bool| {
+        move |t: f64, s: &[f64], out: &mut [f64]| {
+            let susp = KS * (s[0] - s[2]) + CS * (s[1] - s[3]);
+            // The dynamic part of the tyre force: -W in the air.
+            let tyre = if contact {
+                KT * (bump(t).0 - s[2])
+            } else {
+                -w
+            };
+            out[0] = s[1];
+            out[1] = -susp / MB;
+            out[2] = s[3];
+            out[3] = (susp + tyre) / MA;
+        }
+    };
+    let (mut s, mut t, mut contact) = (vec![0.0; 4], 0.0, true);
+    let mut forces = Vec::new();
+    let mut events = Vec::new();
+    let steps = (t_end / h).round() as usize;
+    for n in 0..steps {
+        let t1 = (n + 1) as f64 * h;
+        loop {
+            let f = eom(contact);
+            let next = rk4_step(&f, t, &s, t1 - t);
+            let changed = if contact {
+                spring(t1, &next) < 0.0
+            } else {
+                spring(t1, &next) > 0.0
+            };
+            if !changed {
+                (s, t) = (next, t1);
+                break;
+            }
+            // Bisection for the crossing inside [t, t1]: the sign at the end of a step of tau.
+            let (mut lo, mut hi) = (0.0, t1 - t);
+            for _ in 0..60 {
+                let mid = 0.5 * (lo + hi);
+                let sm = rk4_step(&f, t, &s, mid);
+                let flipped = if contact {
+                    spring(t + mid, &sm) < 0.0
+                } else {
+                    spring(t + mid, &sm) > 0.0
+                };
+                if flipped { hi = mid } else { lo = mid }
+            }
+            s = rk4_step(&f, t, &s, hi);
+            t += hi;
+            events.push(t);
+            contact = !contact;
+        }
+        forces.push(if contact { spring(t, &s) } else { 0.0 });
+    }
+    (forces, events)
+}
+
+fn bump_system(contact: Contact) -> CoupledSystem {
+    let span = common::paper_span(5, 0.02);
+    let v = Viaduct::uniform(&span, 1, -X0, 0.0).unwrap();
+    let (x, y): (Vec<f64>, Vec<f64>) = BUMP.iter().copied().unzip();
+    let p = RoadProfile::smooth(&v).with_extra(Table::new(x, y).unwrap());
+    CoupledSystem::new(bouncing_quarter_car(), v, p, VQ)
+        .unwrap()
+        .with_contact(contact)
+}
+
+#[test]
+fn a_quarter_car_thrown_off_a_bump_leaves_and_lands_as_an_event_driven_solution_does() {
+    // Up to 1.2 s: the bump at 0.5-0.56 s, the wheel's flights after it, the approach's end
+    // (the bridge) not reached before 1.5 s.
+    let (t_end, h, dt) = (1.2, 1.0e-5, 2.0e-4);
+    let (reference, events) = event_driven(t_end, h);
+    assert!(events.len() >= 2, "the wheel must leave and land: {events:?}");
+    let sys = bump_system(Contact::Separating);
+    let mut st = FastStepper::new(&sys, Newmark::default(), dt).unwrap();
+    let every = (dt / h).round() as usize;
+    let (mut ours, mut worst, mut peak) = (Vec::new(), 0.0f64, 0.0f64);
+    let (mut was_air, mut air_before) = (false, 0.0);
+    for n in 1..=(t_end / dt).round() as usize {
+        st.step().unwrap();
+        let s = st.state();
+        let (air, t_air, t) = (s.tyre_airborne[0], s.tyre_air_time[0], s.time);
+        // The instants inside the step from the time in the air it added: it left `t_air -
+        // air_before` before the step's end, or landed that long after its start.
+        if air && !was_air {
+            ours.push(t - (t_air - air_before));
+        } else if !air && was_air {
+            ours.push(t - dt + (t_air - air_before));
+        }
+        (was_air, air_before) = (air, t_air);
+        let f = reference[n * every - 1];
+        worst = worst.max((s.tyre_forces[0] - f).abs());
+        peak = peak.max(f.abs());
+        if air {
+            assert_eq!(s.tyre_forces[0], 0.0, "a tyre in the air carries nothing");
+        }
+    }
+    println!("events {events:?} ours {ours:?}; force error {worst:e} of peak {peak:e}");
+    assert_eq!(ours.len(), events.len(), "{ours:?} vs {events:?}");
+    // Newmark's average acceleration at dt = 2e-4 s errs on the phase of the wheel hop
+    // (omega = sqrt((KS + KT) / MA) = 55 rad/s, omega dt = 0.011) by (omega dt)^2 / 12 = 1e-5
+    // relative, a few microseconds over the 0.7 s before the last event; the instant is then
+    // located by interpolation to O(dt^3 omega^2) ~ 1e-8 s. A twentieth of the step bounds
+    // both with margin; a step-wise contact switch would be off by up to a whole step.
+    for (a, b) in ours.iter().zip(&events) {
+        assert!((a - b).abs() < dt / 20.0, "event at {a} s vs {b} s");
+    }
+    // The force follows the reference to the same phase error times the largest rate of the
+    // force (KT times the wheel's speed against the road, about 2.5 m/s: 4.4e9 N/s, a few
+    // microseconds: ~1e4 N), below 2 % of the peak.
+    assert!(worst < 0.02 * peak, "force error {worst:e} of peak {peak:e}");
+}
+
+#[test]
+fn the_same_bump_with_glued_tyres_pulls_the_wheel_down_instead() {
+    // Independent of the event location: the linear tyre goes into tension where the
+    // separating one leaves, so the two runs part at the first event.
+    let (t_end, dt) = (1.2, 2.0e-4);
+    let mut lo = [f64::INFINITY; 2];
+    for (k, c) in [Contact::Linear, Contact::Separating].into_iter().enumerate() {
+        let sys = bump_system(c);
+        let mut st = FastStepper::new(&sys, Newmark::default(), dt).unwrap();
+        for _ in 0..(t_end / dt).round() as usize {
+            st.step().unwrap();
+            lo[k] = lo[k].min(st.state().tyre_forces[0]);
+        }
+    }
+    assert!(lo[0] < -1e4, "glued: least force {} N", lo[0]);
+    assert_eq!(lo[1], 0.0, "separating: least force {} N", lo[1]);
+}
+
+#[test]
+fn separating_tyres_that_never_lift_give_the_linear_run_bit_for_bit() {
+    // The paper's vehicle and spans (two of them, to keep the test short) on the paper's
+    // road: no tyre lifts, so every step is the linear step.
+    let base = Scenario {
+        spans: 2,
+        ..Scenario::default()
+    };
+    let lin = base.run(false).unwrap();
+    let sep = Scenario {
+        contact: Contact::Separating,
+        ..base
+    }
+    .run(false)
+    .unwrap();
+    assert_eq!(lin.crossing.span_results, sep.crossing.span_results);
+    assert_eq!(lin.single_span_daf.to_bits(), sep.single_span_daf.to_bits());
+    assert_eq!(lin.vaf.to_bits(), sep.vaf.to_bits());
+    for (a, b) in lin.crossing.tyres.iter().zip(&sep.crossing.tyres) {
+        assert_eq!(a.min_force_n.to_bits(), b.min_force_n.to_bits());
+        assert_eq!(a.max_force_n.to_bits(), b.max_force_n.to_bits());
+        assert_eq!((a.time_in_air_s, b.time_in_air_s), (None, Some(0.0)));
+    }
+}
+
+#[test]
+fn a_rigid_truck_on_class_h_leaves_the_road_and_lands_without_a_warning() {
+    // The case whose glued tyres go into tension (tyre_forces.rs): with separating tyres the
+    // least force is zero, the time in the air is reported, and nothing warns of lift-off.
+    let base = Scenario {
+        vehicle: "rigid-2".into(),
+        spans: 2,
+        speed_kmh: 120.0,
+        roughness: Some(IsoClass::H),
+        ..Scenario::default()
+    };
+    let lin = base.run(false).unwrap();
+    assert!(lin.crossing.lifted_tyres().count() > 0);
+    let run = Scenario {
+        contact: Contact::Separating,
+        ..base
+    }
+    .run(true)
+    .unwrap();
+    assert!(
+        !run.warnings.iter().any(|w| w.message.contains("lifts off")),
+        "{:?}",
+        run.warnings
+    );
+    let h = run.crossing.history.as_ref().unwrap();
+    let mut flew = false;
+    for (t, col) in run.crossing.tyres.iter().zip(&h.tyre_force) {
+        assert!(!t.lift_off);
+        assert!(t.min_force_n >= 0.0, "{t:?}");
+        let air = t.time_in_air_s.unwrap();
+        // The samples at zero force (in the air at a step's end) span the time in the air to
+        // within a step per flight.
+        let zero = col.iter().filter(|&&f| f == 0.0).count() as f64 * run.crossing.dt;
+        let flights = col.windows(2).filter(|w| w[0] != 0.0 && w[1] == 0.0).count() as f64;
+        assert!(
+            (zero - air).abs() <= (flights + 1.0) * run.crossing.dt,
+            "{} s in the air, {} s of zero samples",
+            air,
+            zero
+        );
+        flew |= air > 0.0;
+    }
+    assert!(flew, "{:?}", run.crossing.tyres);
+    // Landing hurts less than being pulled down by a glued tyre: the DAF stays finite and
+    // below the glued run's.
+    let (d_lin, d_sep) = (lin.crossing.max_daf(), run.crossing.max_daf());
+    assert!(d_sep.is_finite() && d_sep < d_lin, "{d_sep} vs glued {d_lin}");
+}
+
+// ---------------------------------------------------------------------------------------
+// The convective tyre-damping term.
+
+const L: f64 = 28.0;
+const MU: f64 = 19929.0;
+const EI: f64 = 6.6e10;
+const N: usize = 5;
+const ZETA: f64 = 0.02;
+const M: f64 = 10_000.0;
+const K: f64 = 4.0e6;
+/// A heavily damped tyre: 2e5 N s/m, half of critical on the mass.
+const C: f64 = 2.0e5;
+const V: f64 = 20.0;
+
+/// A damped-tyre sprung mass crossing the paper's span, state `[z, z', eta, eta']`. The force
+/// on the deck is `F = M g + K (y - z) + C (y_t - z')` with `y = sum phi_j eta_j` under the
+/// mass and its rate `y_t = sum phi_j eta_j' + V sum phi_j' eta_j` (`convective` = 1), or
+/// without the second sum (`convective` = 0, as the paper's Appendix C).
+fn damped_rhs(convective: f64) -> impl Fn(f64, &[f64], &mut [f64]) {
+    move |t, s, out| {
+        let x = V * t;
+        let on = (0.0..=L).contains(&x);
+        let a = (2.0 / (MU * L)).sqrt();
+        let (mut y, mut yt) = (0.0, 0.0);
+        if on {
+            for j in 1..=N {
+                let k = j as f64 * PI / L;
+                y += a * (k * x).sin() * s[1 + j];
+                yt += a * (k * x).sin() * s[1 + N + j] + convective * V * a * k * (k * x).cos() * s[1 + j];
+            }
+        }
+        let dynamic = K * (y - s[0]) + C * (yt - s[1]);
+        out[0] = s[1];
+        out[1] = dynamic / M;
+        for j in 1..=N {
+            let k = j as f64 * PI / L;
+            let w = k * k * (EI / MU).sqrt();
+            let phi = if on { a * (k * x).sin() } else { 0.0 };
+            out[1 + j] = s[1 + N + j];
+            out[1 + N + j] = -2.0 * ZETA * w * s[1 + N + j] - w * w * s[1 + j]
+                - (M * common::G + dynamic) * phi;
+        }
+    }
+}
+
+/// The reference over the crossing at steps of `h`: mass displacement and midspan deflection.
+fn damped_reference(convective: f64, h: f64) -> Vec<(f64, f64)> {
+    let f = damped_rhs(convective);
+    let mut s = vec![0.0; 2 + 2 * N];
+    let a = (2.0 / (MU * L)).sqrt();
+    let steps = (L / V / h).round() as usize;
+    (0..steps)
+        .map(|n| {
+            s = rk4_step(&f, n as f64 * h, &s, h);
+            let mid: f64 = (1..=N)
+                .map(|j| a * (j as f64 * PI / 2.0).sin() * s[1 + j])
+                .sum();
+            (s[0], mid)
+        })
+        .collect()
+}
+
+#[test]
+fn a_damped_tyre_feels_the_decks_slope_times_its_speed_as_an_independent_solution_does() {
+    let h = 2.0e-5;
+    let with = damped_reference(1.0, h);
+    let without = damped_reference(0.0, h);
+    let span = common::paper_span(N, ZETA);
+    let v = Viaduct::uniform(&span, 1, 0.0, 0.0).unwrap();
+    let p = RoadProfile::smooth(&v);
+    let sys = CoupledSystem::new(common::sprung_mass(M, K, C), v, p, V).unwrap();
+    let dt = 1.0e-4;
+    let every = (dt / h).round() as usize;
+    let mut fast = FastStepper::new(&sys, Newmark::default(), dt).unwrap();
+    let mut dense = DenseStepper::new(&sys, Newmark::default(), dt).unwrap();
+    let (mut err, mut moved, mut apart, mut peak) = ([0.0f64; 2], [0.0f64; 2], 0.0f64, [0.0f64; 2]);
+    for n in 1..=(L / V / dt).round() as usize {
+        fast.step().unwrap();
+        dense.step().unwrap();
+        let (sf, sd) = (fast.state(), dense.state());
+        let y = |u: &[f64]| sys.viaduct.blocks[0].deflection(&u[1..1 + N], L / 2.0);
+        let ours = [sf.u[0], y(sf.u)];
+        let (w, wo) = (with[n * every - 1], without[n * every - 1]);
+        for (k, (r, r0)) in [(w.0, wo.0), (w.1, wo.1)].into_iter().enumerate() {
+            err[k] = err[k].max((ours[k] - r).abs());
+            moved[k] = moved[k].max((r - r0).abs());
+            peak[k] = peak[k].max(r.abs());
+        }
+        apart = apart.max((y(sf.u) - y(sd.u)).abs() / peak[1].max(1e-300));
+    }
+    println!("error {err:?}, moved by the term {moved:?}, peaks {peak:?}, fast-dense {apart:e}");
+    // Newmark at 1e-4 s against RK4 at 2e-5 s: a period error (omega dt)^2/12 below 1e-6 for
+    // the coupled frequencies (3-4 Hz) and omega_5 dt = 0.057 for the highest mode; 2e-4 of
+    // the peak bounds the difference.
+    for k in 0..2 {
+        assert!(err[k] < 2e-4 * peak[k], "{k}: error {:e} of peak {:e}", err[k], peak[k]);
+        // The term moves the response by much more than that (measured: the mass by 0.5 %
+        // and the midspan by 0.3 % of their peaks), so the test tells its presence.
+        assert!(moved[k] > 5.0 * err[k], "{k}: moved {:e}, error {:e}", moved[k], err[k]);
+    }
+    // The dense reference includes the term too and agrees to round-off.
+    assert!(apart < 1e-9, "fast vs dense {apart:e}");
+}
+
+/// A three-span continuous girder under the half car with damped tyres: the slopes of the
+/// sampled Hermite shapes in the convective term.
+#[test]
+fn fast_and_dense_agree_with_damped_tyres_on_a_continuous_girder() {
+    let spans: Vec<Span> = [(12.0, 8000.0, 4.0e9), (9.0, 7000.0, 3.0e9), (15.0, 9000.0, 6.0e9)]
+        .into_iter()
+        .map(|(l, mu, ei)| Span {
+            length_m: l,
+            mass_per_length: mu,
+            flexural_rigidity: ei,
+            modes: 3,
+            damping: Damping::Ratio(0.02),
+        })
+        .collect();
+    let v = Viaduct::continuous(&spans, 8, 6.0, 4.0).unwrap();
+    let p = RoadProfile::new(&v, vbi_solver::bridge::profile::Hog::Sine(0.02), None).unwrap();
+    let sys = CoupledSystem::new(common::half_car(2.0e4), v, p, 20.0).unwrap();
+    let dt = 5.0e-4;
+    let mut fast = FastStepper::new(&sys, Newmark::default(), dt).unwrap();
+    let mut dense = DenseStepper::new(&sys, Newmark::default(), dt).unwrap();
+    let (mut worst, mut scale) = (0.0f64, 0.0f64);
+    for _ in 0..(sys.duration() / dt).ceil() as usize {
+        fast.step().unwrap();
+        dense.step().unwrap();
+        for (a, b) in fast.state().tyre_forces.iter().zip(dense.state().tyre_forces) {
+            worst = worst.max((a - b).abs());
+            scale = scale.max(b.abs());
+        }
+    }
+    // The same equations solved two ways: round-off, slowly amplified (as fast_vs_dense).
+    assert!(worst < 1e-9 * scale, "{worst:e} of {scale:e}");
+}
+
+#[test]
+fn block_slopes_are_the_derivatives_of_the_shapes() {
+    // Central differences of the shapes at h = 1e-4 m err by h^2 phi''' / 6, far below 1e-6 of
+    // the slopes here, on a sine span (closed form) and a continuous girder (Hermite).
+    let span = common::paper_span(6, 0.02);
+    let sine = Viaduct::uniform(&span, 1, 0.0, 0.0).unwrap();
+    let cont = Viaduct::continuous(&[span.clone(), span], 8, 0.0, 0.0).unwrap();
+    for via in [&sine, &cont] {
+        let b = &via.blocks[0];
+        let m = b.modes();
+        for &x in &[0.3, 7.7, 13.0, 20.1, 27.5] {
+            let hh = 1e-4;
+            let (mut s, mut a, mut c) = (vec![0.0; m], vec![0.0; m], vec![0.0; m]);
+            b.slopes_at(x, 0.0, &mut s);
+            b.shapes_at(x + hh, 0.0, &mut a);
+            b.shapes_at(x - hh, 0.0, &mut c);
+            let top = s.iter().fold(0.0f64, |t, v| t.max(v.abs()));
+            for j in 0..m {
+                let fd = (a[j] - c[j]) / (2.0 * hh);
+                assert!((fd - s[j]).abs() < 1e-6 * top, "x {x} mode {j}: {} vs {fd}", s[j]);
+            }
+        }
+    }
+}
