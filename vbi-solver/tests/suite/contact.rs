@@ -188,16 +188,18 @@ fn a_quarter_car_thrown_off_a_bump_leaves_and_lands_as_an_event_driven_solution_
     assert_eq!(ours.len(), events.len(), "{ours:?} vs {events:?}");
     // Newmark's average acceleration at dt = 2e-4 s errs on the phase of the wheel hop
     // (omega = sqrt((KS + KT) / MA) = 55 rad/s, omega dt = 0.011) by (omega dt)^2 / 12 = 1e-5
-    // relative, a few microseconds over the 0.7 s before the last event; the instant is then
-    // located by interpolation to O(dt^3 omega^2) ~ 1e-8 s. A twentieth of the step bounds
-    // both with margin; a step-wise contact switch would be off by up to a whole step.
+    // relative: 1e-5 / omega ~ 2e-7 s per radian of hop before an event; the instant is then
+    // located by linear interpolation of the force to O(dt^3 omega^2 / 8) ~ 3e-9 s.
+    // Measured: 3.5e-7 s and 1.4e-7 s. A hundredth of the step (2e-6 s) bounds both; a
+    // contact switched at the steps' ends would be off by up to a whole step.
     for (a, b) in ours.iter().zip(&events) {
-        assert!((a - b).abs() < dt / 20.0, "event at {a} s vs {b} s");
+        assert!((a - b).abs() < dt / 100.0, "event at {a} s vs {b} s");
     }
-    // The force follows the reference to the same phase error times the largest rate of the
-    // force (KT times the wheel's speed against the road, about 2.5 m/s: 4.4e9 N/s, a few
-    // microseconds: ~1e4 N), below 2 % of the peak.
-    assert!(worst < 0.02 * peak, "force error {worst:e} of peak {peak:e}");
+    // The force follows the reference to that phase error times the force's rate (KT times
+    // the wheel's speed against the road, ~1e8 N/s after landing, times ~2e-7 s: ~20 N)
+    // plus the interpolation's: measured 2.3 N, 1.9e-5 of the 121 kN peak. 2e-4 of the peak
+    // bounds it; the step-wise switch was off by 7 % (a bug this caught).
+    assert!(worst < 2e-4 * peak, "force error {worst:e} of peak {peak:e}");
 }
 
 #[test]
@@ -388,9 +390,10 @@ fn a_damped_tyre_feels_the_decks_slope_times_its_speed_as_an_independent_solutio
     // the peak bounds the difference.
     for k in 0..2 {
         assert!(err[k] < 2e-4 * peak[k], "{k}: error {:e} of peak {:e}", err[k], peak[k]);
-        // The term moves the response by much more than that (measured: the mass by 0.5 %
-        // and the midspan by 0.3 % of their peaks), so the test tells its presence.
-        assert!(moved[k] > 5.0 * err[k], "{k}: moved {:e}, error {:e}", moved[k], err[k]);
+        // The term moves the response by much more than that (measured: the mass by 6 % of
+        // its peak, 4.4e-5 m, and the midspan by 0.07 %, 5.1e-7 m, against errors of 4e-10
+        // m), so the test tells its presence.
+        assert!(moved[k] > 100.0 * err[k], "{k}: moved {:e}, error {:e}", moved[k], err[k]);
     }
     // The dense reference includes the term too and agrees to round-off.
     assert!(apart < 1e-9, "fast vs dense {apart:e}");

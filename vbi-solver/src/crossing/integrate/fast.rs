@@ -765,14 +765,15 @@ impl Stepper for FastStepper<'_> {
                 break;
             }
             splits += 1;
-            // Back to `ta`, on to the event with the old contact set, and the tyres toggled.
+            // The tyres that change first (by the trial just taken); back to `ta`, on to the
+            // event with the old contact set, and those tyres toggled.
+            let hits: Vec<usize> = self.events(theta + 1e-9).collect();
             self.restore();
             let tm = ta + theta * (t1 - ta);
             if tm - ta > 1e-9 * dt {
                 self.substep(tm)?;
                 self.add_air_time(tm - ta);
             }
-            let hits: Vec<usize> = self.events(theta + 1e-9).collect();
             for i in hits {
                 self.st.airborne[i] = !self.st.airborne[i];
             }
