@@ -99,9 +99,13 @@ fn hog_heights(s: &Scenario) -> Vec<f64> {
         .collect()
 }
 
-/// Whether `s` can be batched: one vehicle, sine hogs only, no extra profile table.
+/// Whether `s` can be batched: one vehicle, sine hogs only, no extra profile table, glued
+/// tyres (separating ones are not linear, so their crossings do not superpose).
 pub fn batchable(s: &Scenario) -> bool {
-    s.hog_csv.is_none() && s.profile_csv.is_none() && !s.has_traffic()
+    s.hog_csv.is_none()
+        && s.profile_csv.is_none()
+        && !s.has_traffic()
+        && s.contact == crate::crossing::coupling::Contact::Linear
 }
 
 /// The part of a scenario that a batch shares: everything but hog height and seed.

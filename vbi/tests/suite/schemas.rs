@@ -453,3 +453,36 @@ fn run_json_of_traffic_conforms_to_its_schema() {
     bad["scenario"]["traffic"][0]["speed"] = json!(80.0);
     assert_refused(&s, &bad, "a traffic field that does not exist");
 }
+
+#[test]
+fn run_json_of_separating_tyres_conforms_to_its_schema() {
+    // The rigid truck whose glued tyres go into tension on class H at 120 km/h, its tyres
+    // free to leave the road: the scenario's `contact` and each tyre's time in the air.
+    let s = schema("run.schema.json");
+    let dir = super::support::tmpdir("schema-contact");
+    let file = dir.join("c.ron");
+    std::fs::write(
+        &file,
+        "(vehicle: \"rigid-2\", spans: 2, speed_kmh: 120.0, roughness: Some(H), \
+          contact: Separating)",
+    )
+    .unwrap();
+    let doc = vbi(&["run", "--scenario", file.to_str().unwrap(), "--json"]);
+    std::fs::remove_dir_all(&dir).unwrap();
+    assert_conforms(&s, &doc, "vbi run --scenario separating --json");
+    assert_eq!(doc["scenario"]["contact"], "Separating");
+    let tyres = doc["tyres"].as_array().unwrap();
+    assert!(tyres.iter().all(|t| t["lift_off"] == false));
+    assert!(
+        tyres
+            .iter()
+            .any(|t| t["time_in_air_s"].as_f64().unwrap() > 0.0),
+        "{tyres:?}"
+    );
+    let mut bad = doc.clone();
+    bad["tyres"][0]["time_in_air_s"] = json!(-1.0);
+    assert_refused(&s, &bad, "a negative time in the air");
+    let mut bad = doc.clone();
+    bad["scenario"]["contact"] = json!("Sticky");
+    assert_refused(&s, &bad, "a contact that does not exist");
+}
