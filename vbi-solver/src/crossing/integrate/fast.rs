@@ -63,6 +63,10 @@ const NO_LANE: usize = usize::MAX;
 /// chattering on the surface) accepts its last part as it comes.
 const MAX_SPLITS: usize = 8;
 
+/// The shortest part of a step a split makes, as a fraction of the step: the instant of an
+/// event is taken to within it of the step's ends.
+const MIN_PART: f64 = 1e-3;
+
 /// What a step changes beyond the common state, kept to redo the step split at an event.
 #[derive(Clone, Debug)]
 struct Snapshot {
@@ -765,12 +769,18 @@ impl Stepper for FastStepper<'_> {
                 break;
             }
             splits += 1;
+            let tm = ta + theta * (t1 - ta);
+            // A part shorter than `MIN_PART` of a step would lose the accelerations to
+            // round-off (`a = a0 (u - u~)`, `a0 = 1 / (beta h^2)`): an event that close to the
+            // step's end is taken at the end, one that close to its start at the start.
+            if t1 - tm < MIN_PART * dt {
+                break;
+            }
             // The tyres that change first (by the trial just taken); back to `ta`, on to the
             // event with the old contact set, and those tyres toggled.
             let hits: Vec<usize> = self.events(theta + 1e-9).collect();
             self.restore();
-            let tm = ta + theta * (t1 - ta);
-            if tm - ta > 1e-9 * dt {
+            if tm - ta > MIN_PART * dt {
                 self.substep(tm)?;
                 self.add_air_time(tm - ta);
             }
@@ -784,7 +794,8 @@ impl Stepper for FastStepper<'_> {
             event = self.first_event();
         }
         self.add_air_time(t1 - ta);
-        // A tyre still on the wrong side after the last split changes at the end of the step.
+        // A tyre still on the wrong side after the last split (or with its event within
+        // `MIN_PART` of the end) changes at the end of the step.
         let late: Vec<usize> = self.events(1.0).collect();
         for i in late {
             self.st.airborne[i] = !self.st.airborne[i];
