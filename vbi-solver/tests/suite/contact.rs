@@ -34,8 +34,8 @@ fn rk4_step(f: &dyn Fn(f64, &[f64], &mut [f64]), t: f64, s: &[f64], h: f64) -> V
 // ---------------------------------------------------------------------------------------
 // Separating tyres: a quarter car thrown off a bump on the rigid approach.
 
-/// Quarter car: body (mass MB) on a suspension (KS, CS) over an axle (MA) on an undamped tyre
-/// (KT); its tyre carries the static load of both masses.
+/// Quarter car: body (mass MB) on a suspension (KS, CS) over an axle (MA) on a tyre (KT and a
+/// damping `ct`); its tyre carries the static load of both masses.
 const MB: f64 = 4000.0;
 const MA: f64 = 700.0;
 const KS: f64 = 4.0e5;
@@ -48,12 +48,12 @@ const X0: f64 = -30.0;
 /// down over 0.4 m (its kinks at 0.5, 0.52, 0.54 and 0.56 s, on both time grids).
 const BUMP: [(f64, f64); 4] = [(-20.0, 0.0), (-19.6, 0.05), (-19.2, 0.05), (-18.8, 0.0)];
 
-fn bouncing_quarter_car() -> LinearVehicle {
+fn bouncing_quarter_car(ct: f64) -> LinearVehicle {
     LinearVehicle {
         name: "bouncing-quarter-car".into(),
         dofs: vec!["body.bounce".into(), "axle.bounce".into()],
         mass: DMatrix::from_row_slice(2, 2, &[MB, 0.0, 0.0, MA]),
-        damping: DMatrix::from_row_slice(2, 2, &[CS, -CS, -CS, CS]),
+        damping: DMatrix::from_row_slice(2, 2, &[CS, -CS, -CS, CS + ct]),
         stiffness: DMatrix::from_row_slice(2, 2, &[KS, -KS, -KS, KS + KT]),
         tyres: vec![Tyre {
             axle: "axle".into(),
@@ -62,41 +62,59 @@ fn bouncing_quarter_car() -> LinearVehicle {
             offset_m: 0.0,
             lateral_m: 0.0,
             tyre_stiffness: KT,
-            tyre_damping: 0.0,
+            tyre_damping: ct,
             static_load_n: (MB + MA) * common::G,
         }],
     }
 }
 
+/// The road of the undamped quarter car, the trapezoid [`BUMP`]; of a damped one a cosine
+/// bump as high and as long (50 mm over 1.2 m from x = -20 m) sampled every 0.1 mm, whose
+/// slope has no kinks. The tyre damper's force follows the road's rate, which a table holds
+/// piecewise constant: the stepper samples it at the steps' ends, the Runge-Kutta reference
+/// integrates through its jumps, so the two differ by up to the damper times a jump of the
+/// rate (`c r'' dx v`: 3e3 x 27 x 0.025 x 1e-4 x 20 = 4 N here; 41 N sampled every
+/// millimetre, 7.5 kN at a kink of the trapezoid). That is the road's sampling, not the
+/// contact's.
+fn road(ct: f64) -> Table {
+    let (x, y): (Vec<f64>, Vec<f64>) = if ct == 0.0 {
+        BUMP.iter().copied().unzip()
+    } else {
+        (0..=12000)
+            .map(|k| {
+                let s = k as f64 * 1e-4;
+                (-20.0 + s, 0.025 * (1.0 - (2.0 * PI * s / 1.2).cos()))
+            })
+            .unzip()
+    };
+    Table::new(x, y).unwrap()
+}
+
 /// The road under the tyre at time `t`: elevation and its rate.
-fn bump(t: f64) -> (f64, f64) {
-    let x = X0 + VQ * t;
-    for w in BUMP.windows(2) {
-        let ((xa, ya), (xb, yb)) = (w[0], w[1]);
-        if x >= xa && x < xb {
-            let s = (yb - ya) / (xb - xa);
-            return (ya + s * (x - xa), s * VQ);
-        }
-    }
-    (0.0, 0.0)
+fn bump(road: &Table, t: f64) -> (f64, f64) {
+    let (r, slope) = road.eval(X0 + VQ * t);
+    (r, slope * VQ)
 }
 
 /// The event-driven reference: state `[zb, zb', za, za']` from static equilibrium, the tyre
-/// force `W + KT (r - za)` while in contact and zero in the air; the contact changes where
-/// that force crosses zero, located by bisection on the RK4 step. Returns the force at every
-/// multiple of `h` and the instants of the changes.
-fn event_driven(t_end: f64, h: f64) -> (Vec<f64>, Vec<f64>) {
+/// force `F = W + KT (r - za) + ct (r' - za')` while in contact and zero in the air; the
+/// contact changes where the indicator `min(W + KT (r - za), F)` crosses zero (the no-tension
+/// tyre: it leaves when `F` falls below zero, lands when its spring and `F` push again),
+/// located by bisection on the RK4 step. Returns the force at every multiple of `h` and the
+/// instants of the changes.
+fn event_driven(ct: f64, t_end: f64, h: f64) -> (Vec<f64>, Vec<f64>) {
     let w = (MB + MA) * common::G;
-    let spring = |t: f64, s: &[f64]| w + KT * (bump(t).0 - s[2]);
+    let road = road(ct);
+    let force = |t: f64, s: &[f64]| {
+        let (r, rd) = bump(&road, t);
+        w + KT * (r - s[2]) + ct * (rd - s[3])
+    };
+    let spring = |t: f64, s: &[f64]| (w + KT * (bump(&road, t).0 - s[2])).min(force(t, s));
     let eom = |contact: bool| {
         move |t: f64, s: &[f64], out: &mut [f64]| {
             let susp = KS * (s[0] - s[2]) + CS * (s[1] - s[3]);
             // The dynamic part of the tyre force: -W in the air.
-            let tyre = if contact {
-                KT * (bump(t).0 - s[2])
-            } else {
-                -w
-            };
+            let tyre = if contact { force(t, s) - w } else { -w };
             out[0] = s[1];
             out[1] = -susp / MB;
             out[2] = s[3];
@@ -138,29 +156,29 @@ fn event_driven(t_end: f64, h: f64) -> (Vec<f64>, Vec<f64>) {
             events.push(t);
             contact = !contact;
         }
-        forces.push(if contact { spring(t, &s) } else { 0.0 });
+        forces.push(if contact { force(t, &s) } else { 0.0 });
     }
     (forces, events)
 }
 
-fn bump_system(contact: Contact) -> CoupledSystem {
+fn bump_system(contact: Contact, ct: f64) -> CoupledSystem {
     let span = common::paper_span(5, 0.02);
     let v = Viaduct::uniform(&span, 1, -X0, 0.0).unwrap();
-    let (x, y): (Vec<f64>, Vec<f64>) = BUMP.iter().copied().unzip();
-    let p = RoadProfile::smooth(&v).with_extra(Table::new(x, y).unwrap());
-    CoupledSystem::new(bouncing_quarter_car(), v, p, VQ)
+    let p = RoadProfile::smooth(&v).with_extra(road(ct));
+    CoupledSystem::new(bouncing_quarter_car(ct), v, p, VQ)
         .unwrap()
         .with_contact(contact)
 }
 
-#[test]
-fn a_quarter_car_thrown_off_a_bump_leaves_and_lands_as_an_event_driven_solution_does() {
+/// The separating quarter car with tyre damping `ct` over the bump against [`event_driven`]:
+/// the instants it leaves and lands, and the largest force error and the force's peak.
+fn bounce(ct: f64, dt: f64) -> (Vec<f64>, Vec<f64>, f64, f64) {
     // Up to 1.2 s: the bump at 0.5-0.56 s, the wheel's flights after it, the approach's end
     // (the bridge) not reached before 1.5 s.
-    let (t_end, h, dt) = (1.2, 1.0e-5, 2.0e-4);
-    let (reference, events) = event_driven(t_end, h);
+    let (t_end, h) = (1.2, 1.0e-5);
+    let (reference, events) = event_driven(ct, t_end, h);
     assert!(events.len() >= 2, "the wheel must leave and land: {events:?}");
-    let sys = bump_system(Contact::Separating);
+    let sys = bump_system(Contact::Separating, ct);
     let mut st = FastStepper::new(&sys, Newmark::default(), dt).unwrap();
     let every = (dt / h).round() as usize;
     let (mut ours, mut worst, mut peak) = (Vec::new(), 0.0f64, 0.0f64);
@@ -186,6 +204,13 @@ fn a_quarter_car_thrown_off_a_bump_leaves_and_lands_as_an_event_driven_solution_
     }
     println!("events {events:?} ours {ours:?}; force error {worst:e} of peak {peak:e}");
     assert_eq!(ours.len(), events.len(), "{ours:?} vs {events:?}");
+    (ours, events, worst, peak)
+}
+
+#[test]
+fn a_quarter_car_thrown_off_a_bump_leaves_and_lands_as_an_event_driven_solution_does() {
+    let dt = 2.0e-4;
+    let (ours, events, worst, peak) = bounce(0.0, dt);
     // Newmark's average acceleration at dt = 2e-4 s errs on the phase of the wheel hop
     // (omega = sqrt((KS + KT) / MA) = 55 rad/s, omega dt = 0.011) by (omega dt)^2 / 12 = 1e-5
     // relative: 1e-5 / omega ~ 2e-7 s per radian of hop before an event; the instant is then
@@ -203,13 +228,29 @@ fn a_quarter_car_thrown_off_a_bump_leaves_and_lands_as_an_event_driven_solution_
 }
 
 #[test]
+fn a_damped_tyre_leaves_while_its_spring_still_pushes_and_lands_when_both_push() {
+    // 3 kN s/m on the tyre, over the smooth bump of [`road`]: its damper pulls the force to
+    // zero before the spring is relaxed, and the wheel lands when spring and damper push
+    // again. The same bounds as undamped: the events are located the same way, on an
+    // indicator as smooth, and the road's sampling adds 4 N (see [`road`]). Measured: the
+    // instants 4.4e-7 s and 5.3e-7 s off, the force 4.1 N (3.7e-5 of its peak); every
+    // millimetre instead of 0.1 mm, ten times that, as the sampling error says.
+    let dt = 2.0e-4;
+    let (ours, events, worst, peak) = bounce(3.0e3, dt);
+    for (a, b) in ours.iter().zip(&events) {
+        assert!((a - b).abs() < dt / 100.0, "event at {a} s vs {b} s");
+    }
+    assert!(worst < 2e-4 * peak, "force error {worst:e} of peak {peak:e}");
+}
+
+#[test]
 fn the_same_bump_with_glued_tyres_pulls_the_wheel_down_instead() {
     // Independent of the event location: the linear tyre goes into tension where the
     // separating one leaves, so the two runs part at the first event.
     let (t_end, dt) = (1.2, 2.0e-4);
     let mut lo = [f64::INFINITY; 2];
     for (k, c) in [Contact::Linear, Contact::Separating].into_iter().enumerate() {
-        let sys = bump_system(c);
+        let sys = bump_system(c, 0.0);
         let mut st = FastStepper::new(&sys, Newmark::default(), dt).unwrap();
         for _ in 0..(t_end / dt).round() as usize {
             st.step().unwrap();

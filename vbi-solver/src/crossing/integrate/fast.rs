@@ -249,6 +249,12 @@ pub struct FastStepper<'s> {
     /// start and at the end of the step: it changes sign when the tyre leaves or lands.
     h_prev: Vec<f64>,
     h_now: Vec<f64>,
+    /// Per tyre (composite order), the force it would carry in contact at the end of the step.
+    f_would: Vec<f64>,
+    /// Per tyre (composite order), `M^-1 g_i`, the vehicle's accelerations per newton of its
+    /// force (separating, and the mass matrix regular; else empty): a tyre that lands with its
+    /// damper pushing changes the accelerations at once.
+    minv_g: Vec<Vec<f64>>,
     /// Inside a split step: its end time, and exact phases for every vehicle.
     t_end: Option<f64>,
     snap: Option<Box<Snapshot>>,
@@ -327,6 +333,18 @@ impl<'s> FastStepper<'s> {
             ef: vec![0.0; dense_ws],
             h_prev: st.force.clone(),
             h_now: st.force.clone(),
+            f_would: st.force.clone(),
+            minv_g: if separating {
+                let lu = veh.mass.clone().lu();
+                veh.tyres
+                    .iter()
+                    .map(|c| nalgebra::DVector::from_column_slice(&c.coupling))
+                    .map(|g| lu.solve(&g).map(|x| x.iter().copied().collect()))
+                    .collect::<Option<Vec<Vec<f64>>>>()
+                    .unwrap_or_default()
+            } else {
+                Vec::new()
+            },
             t_end: None,
             snap,
             sys,
@@ -785,7 +803,7 @@ impl Stepper for FastStepper<'_> {
                 self.add_air_time(tm - ta);
             }
             for i in hits {
-                self.st.airborne[i] = !self.st.airborne[i];
+                self.toggle(i);
             }
             self.h_prev.copy_from_slice(&self.h_now);
             ta = tm;
@@ -798,10 +816,7 @@ impl Stepper for FastStepper<'_> {
         // `MIN_PART` of the end) changes at the end of the step.
         let late: Vec<usize> = self.events(1.0).collect();
         for i in late {
-            self.st.airborne[i] = !self.st.airborne[i];
-            if self.st.airborne[i] {
-                self.st.force[i] = 0.0;
-            }
+            self.toggle(i);
         }
         self.st.step = n + 1;
         self.st.time = t1;
@@ -840,6 +855,40 @@ impl FastStepper<'_> {
         self.events(1.0)
             .map(|i| contact::crossing_fraction(self.h_prev[i], self.h_now[i]))
             .min_by(f64::total_cmp)
+    }
+
+    /// Tyre `i` (composite order) leaves the road or lands at the current time: its force
+    /// jumps to zero or to the force it would carry (a damped tyre lands with its damper
+    /// pushing), and the accelerations with it, `M^-1 g_i dF` on the vehicle and
+    /// `-N_i dF` on the deck (mass-normalized modes), so that the next part of the step starts
+    /// from the accelerations after the event.
+    fn toggle(&mut self, i: usize) {
+        let st = &mut self.st;
+        st.airborne[i] = !st.airborne[i];
+        let df = if st.airborne[i] {
+            -st.force[i]
+        } else {
+            self.f_would[i]
+        };
+        st.force[i] += df;
+        if df == 0.0 {
+            return;
+        }
+        if let Some(m) = self.minv_g.get(i) {
+            for (a, x) in st.a.iter_mut().zip(m) {
+                *a += x * df;
+            }
+        }
+        let sys = self.sys;
+        if let Some((b, xl)) = sys.viaduct.locate(st.cx[i]) {
+            let blk = &sys.viaduct.blocks[b];
+            let o = self.offs[b];
+            let mut phi = vec![0.0; blk.modes()];
+            blk.shapes_at(xl, sys.tyre_lateral(i), &mut phi);
+            for (a, p) in st.a[o..o + blk.modes()].iter_mut().zip(&phi) {
+                *a -= p * df;
+            }
+        }
     }
 
     /// Add `dt` to the time in the air of every tyre in the air.
@@ -994,6 +1043,8 @@ impl FastStepper<'_> {
             ef,
             h_prev: _,
             h_now,
+            f_would,
+            minv_g: _,
             t_end,
             snap: _,
         } = self;
@@ -1578,6 +1629,7 @@ impl FastStepper<'_> {
                     // The force it would carry in contact, and its spring's part.
                     let spring = w[i] + kt[i] * (r[i] + nyi - gq[i]);
                     h_now[oi] = spring.min(st.force[oi]);
+                    f_would[oi] = st.force[oi];
                     if st.airborne[oi] {
                         st.force[oi] = 0.0;
                     }
