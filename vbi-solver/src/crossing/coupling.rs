@@ -464,9 +464,7 @@ impl CoupledSystem {
         let nv = self.vehicle_dofs();
         let gq: f64 = (0..nv).map(|a| c.coupling[a] * u[a]).sum();
         let gv: f64 = (0..nv).map(|a| c.coupling[a] * v[a]).sum();
-        c.static_load_n
-            + c.tyre_stiffness * (r + z - gq)
-            + c.tyre_damping * (vel * slope + zd - gv)
+        c.static_load_n + c.tyre_stiffness * (r + z - gq) + c.tyre_damping * (vel * slope + zd - gv)
     }
 
     /// Initial vehicle displacements: static equilibrium on the profile under the tyres at

@@ -15,8 +15,11 @@ use vbi_solver::crossing::coupling::{Contact, CoupledSystem};
 use vbi_solver::crossing::integrate::{DenseStepper, FastStepper, Newmark, Stepper};
 use vbi_solver::crossing::scenario::Scenario;
 
+/// The right-hand side `s' = f(t, s)` of a first-order system, written into its last argument.
+type Rhs<'a> = &'a dyn Fn(f64, &[f64], &mut [f64]);
+
 /// One classical Runge-Kutta step of `f` from `(t, s)` over `h`.
-fn rk4_step(f: &dyn Fn(f64, &[f64], &mut [f64]), t: f64, s: &[f64], h: f64) -> Vec<f64> {
+fn rk4_step(f: Rhs<'_>, t: f64, s: &[f64], h: f64) -> Vec<f64> {
     let n = s.len();
     let (mut k1, mut k2, mut k3, mut k4) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
     let add = |a: &[f64], k: &[f64], c: f64| -> Vec<f64> {
@@ -177,7 +180,10 @@ fn bounce(ct: f64, dt: f64) -> (Vec<f64>, Vec<f64>, f64, f64) {
     // (the bridge) not reached before 1.5 s.
     let (t_end, h) = (1.2, 1.0e-5);
     let (reference, events) = event_driven(ct, t_end, h);
-    assert!(events.len() >= 2, "the wheel must leave and land: {events:?}");
+    assert!(
+        events.len() >= 2,
+        "the wheel must leave and land: {events:?}"
+    );
     let sys = bump_system(Contact::Separating, ct);
     let mut st = FastStepper::new(&sys, Newmark::default(), dt).unwrap();
     let every = (dt / h).round() as usize;
@@ -224,7 +230,10 @@ fn a_quarter_car_thrown_off_a_bump_leaves_and_lands_as_an_event_driven_solution_
     // the wheel's speed against the road, ~1e8 N/s after landing, times ~2e-7 s: ~20 N)
     // plus the interpolation's: measured 2.3 N, 1.9e-5 of the 121 kN peak. 2e-4 of the peak
     // bounds it; the step-wise switch was off by 7 % (a bug this caught).
-    assert!(worst < 2e-4 * peak, "force error {worst:e} of peak {peak:e}");
+    assert!(
+        worst < 2e-4 * peak,
+        "force error {worst:e} of peak {peak:e}"
+    );
 }
 
 #[test]
@@ -240,7 +249,10 @@ fn a_damped_tyre_leaves_while_its_spring_still_pushes_and_lands_when_both_push()
     for (a, b) in ours.iter().zip(&events) {
         assert!((a - b).abs() < dt / 100.0, "event at {a} s vs {b} s");
     }
-    assert!(worst < 2e-4 * peak, "force error {worst:e} of peak {peak:e}");
+    assert!(
+        worst < 2e-4 * peak,
+        "force error {worst:e} of peak {peak:e}"
+    );
 }
 
 #[test]
@@ -249,7 +261,10 @@ fn the_same_bump_with_glued_tyres_pulls_the_wheel_down_instead() {
     // separating one leaves, so the two runs part at the first event.
     let (t_end, dt) = (1.2, 2.0e-4);
     let mut lo = [f64::INFINITY; 2];
-    for (k, c) in [Contact::Linear, Contact::Separating].into_iter().enumerate() {
+    for (k, c) in [Contact::Linear, Contact::Separating]
+        .into_iter()
+        .enumerate()
+    {
         let sys = bump_system(c, 0.0);
         let mut st = FastStepper::new(&sys, Newmark::default(), dt).unwrap();
         for _ in 0..(t_end / dt).round() as usize {
@@ -319,7 +334,10 @@ fn a_rigid_truck_on_class_h_leaves_the_road_and_lands_without_a_warning() {
         // The samples at zero force (in the air at a step's end) span the time in the air to
         // within a step per flight.
         let zero = col.iter().filter(|&&f| f == 0.0).count() as f64 * run.crossing.dt;
-        let flights = col.windows(2).filter(|w| w[0] != 0.0 && w[1] == 0.0).count() as f64;
+        let flights = col
+            .windows(2)
+            .filter(|w| w[0] != 0.0 && w[1] == 0.0)
+            .count() as f64;
         assert!(
             (zero - air).abs() <= (flights + 1.0) * run.crossing.dt,
             "{} s in the air, {} s of zero samples",
@@ -332,7 +350,10 @@ fn a_rigid_truck_on_class_h_leaves_the_road_and_lands_without_a_warning() {
     // Landing hurts less than being pulled down by a glued tyre: the DAF stays finite and
     // below the glued run's.
     let (d_lin, d_sep) = (lin.crossing.max_daf(), run.crossing.max_daf());
-    assert!(d_sep.is_finite() && d_sep < d_lin, "{d_sep} vs glued {d_lin}");
+    assert!(
+        d_sep.is_finite() && d_sep < d_lin,
+        "{d_sep} vs glued {d_lin}"
+    );
 }
 
 // ---------------------------------------------------------------------------------------
@@ -363,7 +384,8 @@ fn damped_rhs(convective: f64) -> impl Fn(f64, &[f64], &mut [f64]) {
             for j in 1..=N {
                 let k = j as f64 * PI / L;
                 y += a * (k * x).sin() * s[1 + j];
-                yt += a * (k * x).sin() * s[1 + N + j] + convective * V * a * k * (k * x).cos() * s[1 + j];
+                yt += a * (k * x).sin() * s[1 + N + j]
+                    + convective * V * a * k * (k * x).cos() * s[1 + j];
             }
         }
         let dynamic = K * (y - s[0]) + C * (yt - s[1]);
@@ -374,8 +396,8 @@ fn damped_rhs(convective: f64) -> impl Fn(f64, &[f64], &mut [f64]) {
             let w = k * k * (EI / MU).sqrt();
             let phi = if on { a * (k * x).sin() } else { 0.0 };
             out[1 + j] = s[1 + N + j];
-            out[1 + N + j] = -2.0 * ZETA * w * s[1 + N + j] - w * w * s[1 + j]
-                - (M * common::G + dynamic) * phi;
+            out[1 + N + j] =
+                -2.0 * ZETA * w * s[1 + N + j] - w * w * s[1 + j] - (M * common::G + dynamic) * phi;
         }
     }
 }
@@ -430,11 +452,21 @@ fn a_damped_tyre_feels_the_decks_slope_times_its_speed_as_an_independent_solutio
     // the coupled frequencies (3-4 Hz) and omega_5 dt = 0.057 for the highest mode; 2e-4 of
     // the peak bounds the difference.
     for k in 0..2 {
-        assert!(err[k] < 2e-4 * peak[k], "{k}: error {:e} of peak {:e}", err[k], peak[k]);
+        assert!(
+            err[k] < 2e-4 * peak[k],
+            "{k}: error {:e} of peak {:e}",
+            err[k],
+            peak[k]
+        );
         // The term moves the response by much more than that (measured: the mass by 6 % of
         // its peak, 4.4e-5 m, and the midspan by 0.07 %, 5.1e-7 m, against errors of 4e-10
         // m), so the test tells its presence.
-        assert!(moved[k] > 100.0 * err[k], "{k}: moved {:e}, error {:e}", moved[k], err[k]);
+        assert!(
+            moved[k] > 100.0 * err[k],
+            "{k}: moved {:e}, error {:e}",
+            moved[k],
+            err[k]
+        );
     }
     // The dense reference includes the term too and agrees to round-off.
     assert!(apart < 1e-9, "fast vs dense {apart:e}");
@@ -444,16 +476,20 @@ fn a_damped_tyre_feels_the_decks_slope_times_its_speed_as_an_independent_solutio
 /// sampled Hermite shapes in the convective term.
 #[test]
 fn fast_and_dense_agree_with_damped_tyres_on_a_continuous_girder() {
-    let spans: Vec<Span> = [(12.0, 8000.0, 4.0e9), (9.0, 7000.0, 3.0e9), (15.0, 9000.0, 6.0e9)]
-        .into_iter()
-        .map(|(l, mu, ei)| Span {
-            length_m: l,
-            mass_per_length: mu,
-            flexural_rigidity: ei,
-            modes: 3,
-            damping: Damping::Ratio(0.02),
-        })
-        .collect();
+    let spans: Vec<Span> = [
+        (12.0, 8000.0, 4.0e9),
+        (9.0, 7000.0, 3.0e9),
+        (15.0, 9000.0, 6.0e9),
+    ]
+    .into_iter()
+    .map(|(l, mu, ei)| Span {
+        length_m: l,
+        mass_per_length: mu,
+        flexural_rigidity: ei,
+        modes: 3,
+        damping: Damping::Ratio(0.02),
+    })
+    .collect();
     let v = Viaduct::continuous(&spans, 8, 6.0, 4.0).unwrap();
     let p = RoadProfile::new(&v, vbi_solver::bridge::profile::Hog::Sine(0.02), None).unwrap();
     let sys = CoupledSystem::new(common::half_car(2.0e4), v, p, 20.0).unwrap();
@@ -464,7 +500,12 @@ fn fast_and_dense_agree_with_damped_tyres_on_a_continuous_girder() {
     for _ in 0..(sys.duration() / dt).ceil() as usize {
         fast.step().unwrap();
         dense.step().unwrap();
-        for (a, b) in fast.state().tyre_forces.iter().zip(dense.state().tyre_forces) {
+        for (a, b) in fast
+            .state()
+            .tyre_forces
+            .iter()
+            .zip(dense.state().tyre_forces)
+        {
             worst = worst.max((a - b).abs());
             scale = scale.max(b.abs());
         }
@@ -492,7 +533,11 @@ fn block_slopes_are_the_derivatives_of_the_shapes() {
             let top = s.iter().fold(0.0f64, |t, v| t.max(v.abs()));
             for j in 0..m {
                 let fd = (a[j] - c[j]) / (2.0 * hh);
-                assert!((fd - s[j]).abs() < 1e-6 * top, "x {x} mode {j}: {} vs {fd}", s[j]);
+                assert!(
+                    (fd - s[j]).abs() < 1e-6 * top,
+                    "x {x} mode {j}: {} vs {fd}",
+                    s[j]
+                );
             }
         }
     }

@@ -101,7 +101,10 @@ mod tests {
         let mut a = [0.0, 2.0, 3.0, 1.0];
         let mut b = [4.0, 5.0];
         assert!(lu_solve(&mut a, &mut b, 2));
-        assert!((b[0] - 1.0).abs() < 1e-15 && (b[1] - 2.0).abs() < 1e-15, "{b:?}");
+        assert!(
+            (b[0] - 1.0).abs() < 1e-15 && (b[1] - 2.0).abs() < 1e-15,
+            "{b:?}"
+        );
     }
 
     #[test]

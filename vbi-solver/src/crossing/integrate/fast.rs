@@ -902,7 +902,10 @@ impl FastStepper<'_> {
 
     /// Keep the state at the start of a (part of a) step.
     fn save(&mut self) {
-        let s = self.snap.as_mut().expect("a separating stepper keeps snapshots");
+        let s = self
+            .snap
+            .as_mut()
+            .expect("a separating stepper keeps snapshots");
         s.st.copy_from(&self.st);
         s.sn.copy_from_slice(&self.sn);
         s.cs.copy_from_slice(&self.cs);
@@ -912,7 +915,10 @@ impl FastStepper<'_> {
 
     /// Go back to the state kept by [`FastStepper::save`].
     fn restore(&mut self) {
-        let s = self.snap.as_ref().expect("a separating stepper keeps snapshots");
+        let s = self
+            .snap
+            .as_ref()
+            .expect("a separating stepper keeps snapshots");
         self.st.copy_from(&s.st);
         self.sn.copy_from_slice(&s.sn);
         self.cs.copy_from_slice(&s.cs);
@@ -1623,8 +1629,7 @@ impl FastStepper<'_> {
                     nydi += nconv[lane[i]];
                 }
                 let oi = order[i];
-                st.force[oi] =
-                    w[i] + kt[i] * (r[i] + nyi - gq[i]) + ct[i] * (rd[i] + nydi - gv[i]);
+                st.force[oi] = w[i] + kt[i] * (r[i] + nyi - gq[i]) + ct[i] * (rd[i] + nydi - gv[i]);
                 if separating {
                     // The force it would carry in contact, and its spring's part.
                     let spring = w[i] + kt[i] * (r[i] + nyi - gq[i]);

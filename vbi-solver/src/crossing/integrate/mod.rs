@@ -44,9 +44,9 @@ pub use fast::FastStepper;
 use kane_core::digits::Sig;
 
 use crate::bridge::block::{BlockShape, ModalBlock};
-use crate::crossing::coupling::CoupledSystem;
 #[cfg(doc)]
 use crate::crossing::coupling::Contact;
+use crate::crossing::coupling::CoupledSystem;
 
 /// Newmark-beta parameters.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
