@@ -278,12 +278,9 @@ fn the_same_bump_with_glued_tyres_pulls_the_wheel_down_instead() {
 
 #[test]
 fn separating_tyres_that_never_lift_give_the_linear_run_bit_for_bit() {
-    // The paper's vehicle and spans (two of them, to keep the test short) on the paper's
-    // road: no tyre lifts, so every step is the linear step.
-    let base = Scenario {
-        spans: 2,
-        ..Scenario::default()
-    };
+    // The paper's case (the B-double over 15 spans at 100 km/h, hog L/400, a smooth road): no
+    // tyre lifts, so every step is the linear step.
+    let base = Scenario::default();
     let lin = base.run(false).unwrap();
     let sep = Scenario {
         contact: Contact::Separating,
@@ -518,18 +515,27 @@ fn fast_and_dense_agree_with_damped_tyres_on_a_continuous_girder() {
 fn block_slopes_are_the_derivatives_of_the_shapes() {
     // Central differences of the shapes at h = 1e-4 m err by h^2 phi''' / 6, far below 1e-6 of
     // the slopes here, on a sine span (closed form) and a continuous girder (Hermite).
+    // The span that twists is read 1.5 m left of the centre line, where its torsional rows
+    // are `y theta_n(x)`.
     let span = common::paper_span(6, 0.02);
     let sine = Viaduct::uniform(&span, 1, 0.0, 0.0).unwrap();
+    let twisting = Viaduct::uniform(&span, 1, 0.0, 0.0)
+        .unwrap()
+        .with_torsion(vbi_solver::bridge::span::Torsion {
+            rigidity: 5.0e9,
+            polar_inertia: 2.0e5,
+        })
+        .unwrap();
     let cont = Viaduct::continuous(&[span.clone(), span], 8, 0.0, 0.0).unwrap();
-    for via in [&sine, &cont] {
+    for (via, y) in [(&sine, 0.0), (&twisting, 1.5), (&cont, 0.0)] {
         let b = &via.blocks[0];
         let m = b.modes();
         for &x in &[0.3, 7.7, 13.0, 20.1, 27.5] {
             let hh = 1e-4;
             let (mut s, mut a, mut c) = (vec![0.0; m], vec![0.0; m], vec![0.0; m]);
-            b.slopes_at(x, 0.0, &mut s);
-            b.shapes_at(x + hh, 0.0, &mut a);
-            b.shapes_at(x - hh, 0.0, &mut c);
+            b.slopes_at(x, y, &mut s);
+            b.shapes_at(x + hh, y, &mut a);
+            b.shapes_at(x - hh, y, &mut c);
             let top = s.iter().fold(0.0f64, |t, v| t.max(v.abs()));
             for j in 0..m {
                 let fd = (a[j] - c[j]) / (2.0 * hh);
