@@ -1,11 +1,11 @@
-//! A parametric study: a base [`Scenario`] and axes over any of vehicle, roughness class,
-//! number of spans, span length, damping, speed, platoon size and gap, hog and roughness
-//! realization; the grid of cases it spans, each with a stable identity and a seed derived
-//! from its own parameters.
+//! A parametric study: a base [`Scenario`] and axes over any of bridge model, vehicle,
+//! roughness class, number of spans, span length, damping, the deck's torsion (`GJ`, `I_p`),
+//! lane offset, speed, platoon size and gap, hog and roughness realization; the grid of cases
+//! it spans, each with a stable identity and a seed derived from its own parameters.
 //!
-//! Order of the grid (outermost first): bridge of a stock ([`crate::study::stock`]), vehicle,
-//! roughness, spans, span length, damping ratio,
-//! speed, platoon, gap, hog, realization. Consecutive cases that differ only in hog and realization form a
+//! Order of the grid (outermost first): bridge of a stock ([`crate::study::stock`]), bridge
+//! model, vehicle, roughness, spans, span length, damping ratio, torsional rigidity, polar
+//! inertia, lane offset, speed, platoon, gap, hog, realization. Consecutive cases that differ only in hog and realization form a
 //! *group*, the unit of work of a sweep (one shared sequence of system matrices,
 //! [`crate::study::batch`]).
 //!
@@ -24,7 +24,7 @@ use kane_core::digits::Sig;
 use kane_core::parse::ParseChoiceError;
 
 use crate::bridge::profile::{IsoClass, parse_surface, segment_seed};
-use crate::crossing::scenario::{Platoon, Scenario, ScenarioError};
+use crate::crossing::scenario::{BridgeModel, Platoon, Scenario, ScenarioError};
 use crate::ron_input::RonError;
 use crate::study::stock::{StockBridge, read_stock};
 
@@ -115,6 +115,9 @@ pub struct Study {
     /// other axes, replacing the base's spans, span lengths, properties and bridge model.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub bridges: Option<PathBuf>,
+    /// Bridge models (`Simple`, `Continuous`, `Modal(file: ...)`).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub bridge: Vec<BridgeModel>,
     /// Vehicle names or files.
     pub vehicle: Vec<String>,
     /// Roughness classes; `None` is the smooth road.
@@ -125,6 +128,17 @@ pub struct Study {
     pub span_length_m: Vec<f64>,
     /// Bridge damping ratios.
     pub damping_ratio: Vec<f64>,
+    /// Torsional rigidities `GJ` of every span, N m^2 (the spans twist: with a
+    /// `polar_inertia_kg_m` axis or the base's).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub torsional_rigidity_nm2: Vec<f64>,
+    /// Polar mass moments of inertia per length of every span, kg m (with a
+    /// `torsional_rigidity_nm2` axis or the base's).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub polar_inertia_kg_m: Vec<f64>,
+    /// Lane offsets of the vehicle from the deck's centre line, m (positive to the left).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub lane_offset_m: Vec<f64>,
     /// Speeds, km/h.
     pub speed_kmh: Vec<f64>,
     /// Hog heights at midspan, mm.
@@ -142,6 +156,11 @@ pub struct Study {
     pub realizations: usize,
     /// Study seed from which every realization's seed is derived.
     pub seed: u64,
+    /// Also measure how each vehicle's axle groups share their load
+    /// ([`crate::crossing::load_sharing`]): the sweep file's `lsc_max`, `peak_dlsc_max` and
+    /// `load_sharing` columns. Every case then runs directly, watched step by step.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub load_sharing: bool,
 }
 
 impl Default for Study {
@@ -150,11 +169,15 @@ impl Default for Study {
             name: "study".into(),
             base: Scenario::default(),
             bridges: None,
+            bridge: Vec::new(),
             vehicle: Vec::new(),
             roughness: Vec::new(),
             spans: Vec::new(),
             span_length_m: Vec::new(),
             damping_ratio: Vec::new(),
+            torsional_rigidity_nm2: Vec::new(),
+            polar_inertia_kg_m: Vec::new(),
+            lane_offset_m: Vec::new(),
             speed_kmh: Vec::new(),
             hog_mm: Vec::new(),
             hog_l400: Vec::new(),
@@ -162,6 +185,7 @@ impl Default for Study {
             gap_m: Vec::new(),
             realizations: 1,
             seed: 1,
+            load_sharing: false,
         }
     }
 }
@@ -342,8 +366,10 @@ impl Study {
             return Err(field("realizations", "must be at least 1"));
         }
         self.platoon_axes()?;
+        self.torsion_axes()?;
         let num = |v: &f64| Sig(*v).to_string();
-        let checks: [(&'static str, Option<String>); 10] = [
+        let checks: [(&'static str, Option<String>); 14] = [
+            ("bridge", repeated(&self.bridge, |b| format!("{b:?}"))),
             ("vehicle", repeated(&self.vehicle, |v| format!("`{v}`"))),
             (
                 "roughness",
@@ -354,6 +380,12 @@ impl Study {
             ("spans", repeated(&self.spans, usize::to_string)),
             ("span_length_m", repeated(&self.span_length_m, num)),
             ("damping_ratio", repeated(&self.damping_ratio, num)),
+            (
+                "torsional_rigidity_nm2",
+                repeated(&self.torsional_rigidity_nm2, num),
+            ),
+            ("polar_inertia_kg_m", repeated(&self.polar_inertia_kg_m, num)),
+            ("lane_offset_m", repeated(&self.lane_offset_m, num)),
             ("speed_kmh", repeated(&self.speed_kmh, num)),
             ("hog_mm", repeated(&self.hog_mm, num)),
             ("hog_l400", repeated(&self.hog_l400, num)),
@@ -382,10 +414,14 @@ impl Study {
         };
         let n = [
             len(stock.as_ref().map_or(0, Vec::len)),
+            len(self.bridge.len()),
             len(self.vehicle.len()),
             len(self.spans.len()),
             len(self.span_length_m.len()),
             len(self.damping_ratio.len()),
+            len(self.torsional_rigidity_nm2.len()),
+            len(self.polar_inertia_kg_m.len()),
+            len(self.lane_offset_m.len()),
             len(self.speed_kmh.len()),
             len(self.hog_mm.len().max(self.hog_l400.len())),
             len(self.platoon.len()),
@@ -407,7 +443,8 @@ impl Study {
             return Ok(None);
         };
         let b = &self.base;
-        let clashes: [(&'static str, bool); 7] = [
+        let clashes: [(&'static str, bool); 8] = [
+            ("bridge", !self.bridge.is_empty()),
             ("spans", !self.spans.is_empty()),
             ("span_length_m", !self.span_length_m.is_empty()),
             ("damping_ratio", !self.damping_ratio.is_empty()),
@@ -478,6 +515,44 @@ impl Study {
         Ok(out)
     }
 
+    /// The deck's torsion data of the grid, `(GJ, I_p)` in that nesting: `None` keeps the
+    /// base scenario's; with either axis, the other from its own axis or the base (the two
+    /// come together: a span twists with both).
+    fn torsion_axes(&self) -> Result<Vec<Option<(f64, f64)>>, StudyError> {
+        let (gj, ip) = (&self.torsional_rigidity_nm2, &self.polar_inertia_kg_m);
+        if gj.is_empty() && ip.is_empty() {
+            return Ok(vec![None]);
+        }
+        let pick = |axis: &[f64], base: Option<f64>, name: &'static str, other: &str| {
+            match (axis.is_empty(), base) {
+                (false, _) => Ok(axis.to_vec()),
+                (true, Some(b)) => Ok(vec![b]),
+                (true, None) => Err(field(
+                    name,
+                    format!(
+                        "the `{other}` axis needs `{name}` too (an axis or the base                          scenario's): a span twists with both"
+                    ),
+                )),
+            }
+        };
+        let gjs = pick(
+            gj,
+            self.base.torsional_rigidity_nm2,
+            "torsional_rigidity_nm2",
+            "polar_inertia_kg_m",
+        )?;
+        let ips = pick(
+            ip,
+            self.base.polar_inertia_kg_m,
+            "polar_inertia_kg_m",
+            "torsional_rigidity_nm2",
+        )?;
+        Ok(gjs
+            .iter()
+            .flat_map(|&g| ips.iter().map(move |&i| Some((g, i))))
+            .collect())
+    }
+
     /// Every case of the grid, in grid order, each validated.
     pub fn cases(&self) -> Result<Vec<Case>, StudyError> {
         let count = self.count()?;
@@ -508,6 +583,9 @@ impl Study {
         } else {
             self.damping_ratio.iter().map(|&z| Some(z)).collect()
         };
+        let models = axis(&self.bridge, b.bridge.clone());
+        let torsions = self.torsion_axes()?;
+        let lanes = axis(&self.lane_offset_m, b.lane_offset_m);
         let speeds = axis(&self.speed_kmh, b.speed_kmh);
         // Hog: `Some(Ok(mm))`, `Some(Err(fraction of L/400))`, or the base (`None`).
         let hogs: Vec<Option<Result<f64, f64>>> = if !self.hog_mm.is_empty() {
@@ -518,69 +596,137 @@ impl Study {
             vec![None]
         };
         let platoons = self.platoon_axes()?;
+        // The axes inside the bridge, vehicle and road, each value a change to the scenario,
+        // in grid order (outermost first); hog and realization are innermost below.
+        type Edit<'a> = Box<dyn Fn(&mut Scenario) + 'a>;
+        let mut inner: Vec<Vec<Edit<'_>>> = Vec::new();
+        inner.push(
+            spans
+                .iter()
+                .map(|&n| -> Edit<'_> {
+                    Box::new(move |s: &mut Scenario| {
+                        if let Some(n) = n {
+                            s.spans = n;
+                            s.span_lengths_m = None;
+                        }
+                    })
+                })
+                .collect(),
+        );
+        inner.push(
+            lengths
+                .iter()
+                .map(|&l| -> Edit<'_> {
+                    Box::new(move |s: &mut Scenario| {
+                        if let Some(l) = l {
+                            s.span_length_m = l;
+                            s.span_lengths_m = None;
+                        }
+                    })
+                })
+                .collect(),
+        );
+        inner.push(
+            dampings
+                .iter()
+                .map(|&z| -> Edit<'_> {
+                    Box::new(move |s: &mut Scenario| {
+                        if let Some(z) = z {
+                            s.damping_ratio = z;
+                            s.damping = None;
+                        }
+                    })
+                })
+                .collect(),
+        );
+        inner.push(
+            torsions
+                .iter()
+                .map(|&t| -> Edit<'_> {
+                    Box::new(move |s: &mut Scenario| {
+                        if let Some((gj, ip)) = t {
+                            s.torsional_rigidity_nm2 = Some(gj);
+                            s.polar_inertia_kg_m = Some(ip);
+                        }
+                    })
+                })
+                .collect(),
+        );
+        inner.push(
+            lanes
+                .iter()
+                .map(|&y| -> Edit<'_> { Box::new(move |s: &mut Scenario| s.lane_offset_m = y) })
+                .collect(),
+        );
+        inner.push(
+            speeds
+                .iter()
+                .map(|&v| -> Edit<'_> { Box::new(move |s: &mut Scenario| s.speed_kmh = v) })
+                .collect(),
+        );
+        inner.push(
+            platoons
+                .iter()
+                .map(|&p| -> Edit<'_> {
+                    Box::new(move |s: &mut Scenario| {
+                        if let Some(p) = p {
+                            s.platoon = Some(p);
+                        }
+                    })
+                })
+                .collect(),
+        );
+        // Every combination of the inner axes, the last fastest.
+        let combos: usize = inner.iter().map(Vec::len).product();
         let mut out = Vec::with_capacity(count);
         for &bridge in &bridges {
-            for v in &vehicles {
-                for &r in &roughs {
-                    let nreal = if r.is_some() { self.realizations } else { 1 };
-                    for &n in &spans {
-                        for &l in &lengths {
-                            for &z in &dampings {
-                                for (&speed, &platoon) in speeds
-                                    .iter()
-                                    .flat_map(|s| platoons.iter().map(move |p| (s, p)))
-                                {
-                                    for &h in &hogs {
-                                        for j in 0..nreal {
-                                            let mut s =
-                                                bridge.map_or_else(|| b.clone(), |x| x.apply(b));
-                                            s.vehicle = v.clone();
-                                            s.roughness = r;
-                                            if let Some(n) = n {
-                                                s.spans = n;
-                                                s.span_lengths_m = None;
-                                            }
-                                            if let Some(l) = l {
-                                                s.span_length_m = l;
-                                                s.span_lengths_m = None;
-                                            }
-                                            if let Some(z) = z {
-                                                s.damping_ratio = z;
-                                                s.damping = None;
-                                            }
-                                            s.speed_kmh = speed;
-                                            if let Some(p) = platoon {
-                                                s.platoon = Some(p);
-                                            }
-                                            match h {
-                                                Some(Ok(mm)) => s.hog_mm = Some(mm),
-                                                Some(Err(f)) => {
-                                                    s.hog_mm =
-                                                        Some(f * s.lengths()[0] / 400.0 * 1000.0)
-                                                }
-                                                None => {}
-                                            }
-                                            if let Some(c) = r {
-                                                s.seed = derive_seed(self.seed, c, j);
-                                            }
-                                            let index = out.len();
-                                            s.validate().map_err(|source| StudyError::Case {
-                                                index,
-                                                source,
-                                            })?;
-                                            let mut id = case_identity(&s, &mut files)?;
-                                            if let Some(x) = bridge {
-                                                id = stable_id(&format!("{id} bridge {}", x.id));
-                                            }
-                                            out.push(Case {
-                                                index,
-                                                realization: j,
-                                                scenario: s,
-                                                bridge_id: bridge.map(|x| x.id.clone()),
-                                                id,
-                                            });
+            for model in &models {
+                for v in &vehicles {
+                    for &r in &roughs {
+                        let nreal = if r.is_some() { self.realizations } else { 1 };
+                        for combo in 0..combos {
+                            let mut cell = bridge.map_or_else(|| b.clone(), |x| x.apply(b));
+                            if bridge.is_none() {
+                                cell.bridge = model.clone();
+                            }
+                            cell.vehicle = v.clone();
+                            cell.roughness = r;
+                            let mut rest = combo;
+                            let mut picks = vec![0; inner.len()];
+                            for (i, a) in inner.iter().enumerate().rev() {
+                                picks[i] = rest % a.len();
+                                rest /= a.len();
+                            }
+                            for (a, &i) in inner.iter().zip(&picks) {
+                                a[i](&mut cell);
+                            }
+                            for &h in &hogs {
+                                for j in 0..nreal {
+                                    let mut s = cell.clone();
+                                    match h {
+                                        Some(Ok(mm)) => s.hog_mm = Some(mm),
+                                        Some(Err(f)) => {
+                                            s.hog_mm = Some(f * s.lengths()[0] / 400.0 * 1000.0)
                                         }
+                                        None => {}
                                     }
+                                    if let Some(c) = r {
+                                        s.seed = derive_seed(self.seed, c, j);
+                                    }
+                                    let index = out.len();
+                                    s.validate()
+                                        .map_err(|source| StudyError::Case { index, source })?;
+                                    let mut id = case_identity(&s, &mut files)?;
+                                    if let Some(x) = bridge {
+                                        id = stable_id(&format!("{id} bridge {}", x.id));
+                                    }
+                                    out.push(Case {
+                                        index,
+                                        realization: j,
+                                        scenario: s,
+                                        bridge_id: bridge.map(|x| x.id.clone()),
+                                        id,
+                                    });
                                 }
                             }
                         }

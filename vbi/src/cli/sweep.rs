@@ -11,7 +11,7 @@ use kane_core::digits::Sig;
 
 use super::CliError;
 use vbi_solver::crossing::response::StaticMethod;
-use vbi_solver::crossing::scenario::Scenario;
+use vbi_solver::crossing::scenario::{BridgeModel, Scenario};
 use vbi_solver::study::sweep::{
     Shard, SweepError, SweepOptions, resolve_vehicle, sweep_with_progress,
 };
@@ -26,7 +26,11 @@ Examples:
   vbi sweep --study study.ron --out big.csv --shard 1/4    # then vbi merge
   vbi sweep --bridges stock.csv --vehicle b-double,sa6 --speed-kmh 60:120:10 --out stock-daf.csv
   vbi sweep --vehicle b-double,sa6 --roughness none,B,C --realizations 20 --out mc.csv
-  vbi sweep --platoon 1,2,4 --gap-m 5,20 --spans 3 --out platoon.csv";
+  vbi sweep --platoon 1,2,4 --gap-m 5,20 --spans 3 --out platoon.csv
+  vbi sweep --bridge simple,continuous --spans 3 --speed-kmh 60:120:20 --out girder.csv
+  vbi sweep --vehicle sa6-3d --torsional-rigidity-nm2 2e10 --polar-inertia-kg-m 1e5,2e5 \
+      --lane-offset-m 0,1.75 --out lanes.csv
+  vbi sweep --vehicle rigid-3-walking-beam,rigid-3 --roughness B --load-sharing --out lsc.csv";
 
 /// Arguments of `vbi sweep`. Axis options take the names of `vbi run` with values
 /// `START:STOP:STEP`, `a,b,c` or one value; command-line axes replace the study file's.
@@ -47,9 +51,13 @@ pub struct SweepArgs {
     #[arg(
         long,
         value_name = "FILE.csv",
-        conflicts_with_all = ["spans", "span_length_m", "damping_ratio"]
+        conflicts_with_all = ["spans", "span_length_m", "damping_ratio", "bridge"]
     )]
     bridges: Option<PathBuf>,
+    /// Bridge models: comma list of `simple` (discontinuous simply-supported spans) and
+    /// `continuous` (one girder over every support); a study file may also list modal files.
+    #[arg(long, value_name = "simple,continuous")]
+    bridge: Option<String>,
     /// Vehicles: comma list of built-in names or RON files.
     #[arg(long, value_name = "A,B,...")]
     vehicle: Option<String>,
@@ -85,6 +93,21 @@ pub struct SweepArgs {
     /// Bridge damping ratios.
     #[arg(long, value_name = "RANGE", allow_hyphen_values = true)]
     damping_ratio: Option<String>,
+    /// Lane offsets of the vehicle from the deck's centre line, m (positive to the left).
+    #[arg(long, value_name = "RANGE", allow_hyphen_values = true)]
+    lane_offset_m: Option<String>,
+    /// Torsional rigidities GJ of the spans, N m^2 (the spans twist; with
+    /// --polar-inertia-kg-m or the scenario's).
+    #[arg(long, value_name = "RANGE", allow_hyphen_values = true)]
+    torsional_rigidity_nm2: Option<String>,
+    /// Polar mass moments of inertia per length of the spans, kg m (with
+    /// --torsional-rigidity-nm2 or the scenario's).
+    #[arg(long, value_name = "RANGE", allow_hyphen_values = true)]
+    polar_inertia_kg_m: Option<String>,
+    /// Also measure how each vehicle's axle groups share their load (columns lsc_max,
+    /// peak_dlsc_max, load_sharing); every case then runs directly.
+    #[arg(long)]
+    load_sharing: bool,
     /// Platoon sizes: each case runs that many copies of its vehicle (give --gap-m).
     #[arg(long, value_name = "RANGE", allow_hyphen_values = true)]
     platoon: Option<String>,
@@ -153,6 +176,32 @@ impl SweepArgs {
         }
         if let Some(v) = &self.vehicle {
             st.vehicle = v.split(',').map(|s| s.trim().to_string()).collect();
+        }
+        if let Some(v) = &self.bridge {
+            st.bridge = v
+                .split(',')
+                .map(|w| match w.trim().to_ascii_lowercase().as_str() {
+                    "simple" => Ok(BridgeModel::Simple),
+                    "continuous" => Ok(BridgeModel::Continuous),
+                    _ => Err(CliError::Input(format!(
+                        "option `--bridge`: `{}` is not `simple` or `continuous` (a study file \
+                         lists modal files as `Modal(file: \"modes.csv\")`)",
+                        w.trim()
+                    ))),
+                })
+                .collect::<Result<_, _>>()?;
+        }
+        if let Some(v) = &self.lane_offset_m {
+            st.lane_offset_m = axis("lane-offset-m", v)?;
+        }
+        if let Some(v) = &self.torsional_rigidity_nm2 {
+            st.torsional_rigidity_nm2 = axis("torsional-rigidity-nm2", v)?;
+        }
+        if let Some(v) = &self.polar_inertia_kg_m {
+            st.polar_inertia_kg_m = axis("polar-inertia-kg-m", v)?;
+        }
+        if self.load_sharing {
+            st.load_sharing = true;
         }
         let whole = |name: &str, what: &str, v: &str| -> Result<Vec<usize>, CliError> {
             axis(name, v)?

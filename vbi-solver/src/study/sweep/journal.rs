@@ -14,8 +14,8 @@ use std::path::{Path, PathBuf};
 
 use super::SweepError;
 use super::table::{
-    CASE, CASE_ID, COLUMNS, DT, ERROR, HEADER, RESULTS, SPAN, STUDY_CASES, STUDY_ID, StudyMark,
-    TRAFFIC, header_mismatch, inputs, traffic_inputs,
+    CASE, CASE_ID, COLUMNS, DECK, DT, ERROR, HEADER, RESULTS, SHARING, SPAN, STUDY_CASES,
+    STUDY_ID, StudyMark, TRAFFIC, deck_inputs, header_mismatch, inputs, traffic_inputs,
 };
 use crate::files::{self, AtomicFile, FileError};
 use crate::study::Case;
@@ -197,8 +197,18 @@ pub(super) struct Resume {
     pub failed: usize,
 }
 
+/// Whether the load-sharing columns of a row hold what a sweep writes: nothing where it does
+/// not measure (`asked` false, or a failed case), else nothing (a vehicle without groups) or
+/// two finite numbers and the groups.
+fn sharing_ok(f: &[&str], asked: bool) -> bool {
+    let s = &f[SHARING];
+    let finite = |x: &str| x.parse::<f64>().is_ok_and(f64::is_finite);
+    s.iter().all(|x| x.is_empty())
+        || (asked && f[ERROR].is_empty() && finite(s[0]) && finite(s[1]) && !s[2].is_empty())
+}
+
 /// Why a row of a case of the study cannot be trusted.
-fn check(f: &[&str], case: &Case) -> Result<usize, String> {
+fn check(f: &[&str], case: &Case, sharing: bool) -> Result<usize, String> {
     let nspans = case.scenario.lengths().len();
     let k: usize = f[SPAN]
         .parse()
@@ -218,6 +228,12 @@ fn check(f: &[&str], case: &Case) -> Result<usize, String> {
     {
         return Err("a traffic column".into());
     }
+    if deck_inputs(case).iter().zip(&f[DECK]).any(|(a, b)| a != b) {
+        return Err("a deck column".into());
+    }
+    if !sharing_ok(f, sharing) {
+        return Err("a load-sharing column".into());
+    }
     if f[ERROR].is_empty() {
         let finite = |s: &str| s.parse::<f64>().is_ok_and(f64::is_finite);
         let dt_ok = f[DT].parse::<f64>().is_ok_and(|d| d.is_finite() && d > 0.0);
@@ -231,13 +247,14 @@ fn check(f: &[&str], case: &Case) -> Result<usize, String> {
 }
 
 /// Read what `text` (the file at `path`) holds for the cases `want` (identity -> case) of the
-/// study `mark`. A last line without its newline is the tail of an interrupted write and is
+/// study `mark` (which measures load sharing if `sharing`). A last line without its newline is the tail of an interrupted write and is
 /// dropped; every whole row is validated against its case before it is trusted.
 pub(super) fn resume(
     path: &Path,
     text: &str,
     want: &HashMap<String, &Case>,
     mark: &StudyMark,
+    sharing: bool,
 ) -> Result<Resume, SweepError> {
     let mut out = Resume {
         kept: format!("{HEADER}\n"),
@@ -269,7 +286,7 @@ pub(super) fn resume(
             out.foreign += 1;
             continue;
         };
-        match check(&f, case) {
+        match check(&f, case, sharing) {
             Ok(_) if !f[ERROR].is_empty() => {
                 if spoiled.insert(id) {
                     out.failed += 1;

@@ -34,6 +34,8 @@ use kane_core::StaticLoads;
 use kane_core::numeric::LinearVehicle;
 use rayon::prelude::*;
 
+use crate::crossing::load_sharing::{AxleSet, GroupSharing, LoadSharing, axle_sets};
+use crate::crossing::response::{CrossError, cross_observed};
 use crate::crossing::scenario::Scenario;
 use crate::files::FileError;
 use crate::study::batch::{BatchError, GroupResult, Mode, cost, plan, run_group};
@@ -337,10 +339,24 @@ fn prefix_key(s: &Scenario) -> Option<String> {
     Some(k.to_ron())
 }
 
+/// Whether superposition ([`crate::study::batch`]) would compute `s` as written: its
+/// component crossings put the vehicle on the deck's centre line with one road under both
+/// wheel tracks, so a lane offset or wheel tracks of their own run directly.
+fn superposable(s: &Scenario) -> bool {
+    use crate::bridge::profile::RoughnessTracks;
+    s.lane_offset_m == 0.0
+        && (s.roughness.is_none() || s.roughness_tracks == RoughnessTracks::Same)
+}
+
 /// How each case of `cases` (grid order) is computed. Decided on whole groups and the whole
-/// study, so that shards and resumed runs compute each case the same way.
-fn methods(cases: &[Case]) -> Vec<Method> {
+/// study, so that shards and resumed runs compute each case the same way. A study that
+/// measures load sharing runs every case directly: its coefficients come from the tyre
+/// forces of every step of the case's own crossing.
+fn methods(cases: &[Case], load_sharing: bool) -> Vec<Method> {
     let mut out = vec![Method::Direct; cases.len()];
+    if load_sharing {
+        return out;
+    }
     // Viaducts of 1..=n_max equal spans that differ only in the number of spans run as one
     // long crossing with branches ([`crate::study::batch::prefix_viaducts`]).
     let mut prefix: BTreeMap<String, (usize, HashSet<usize>)> = BTreeMap::new();
@@ -350,7 +366,7 @@ fn methods(cases: &[Case]) -> Vec<Method> {
             .iter()
             .map(|c| c.scenario.clone())
             .collect();
-        if plan(&full) == Mode::Direct {
+        if plan(&full) == Mode::Direct || !full.iter().all(superposable) {
             for c in &cases[r] {
                 direct.push(c.index);
                 if let Some(k) = prefix_key(&c.scenario) {
@@ -424,7 +440,7 @@ pub fn sweep_with_progress(
         c.scenario.static_loads = Some(loads);
     }
     // Identities: what ran (static loads resolved) and how.
-    let how = methods(&cases);
+    let how = methods(&cases, study.load_sharing);
     let mut digests = FileDigests::default();
     for (c, m) in cases.iter_mut().zip(&how) {
         // A stock's bridge id is part of the identity: two bridges of one stock may be alike.
@@ -432,8 +448,14 @@ pub fn sweep_with_progress(
             .bridge_id
             .as_ref()
             .map_or(String::new(), |b| format!(" bridge {b}"));
+        // Measuring the load sharing watches every step (no span retires early).
+        let sharing = if study.load_sharing {
+            " load_sharing"
+        } else {
+            ""
+        };
         c.id = stable_id(&format!(
-            "{} {m:?}{bridge}",
+            "{} {m:?}{bridge}{sharing}",
             case_identity(&c.scenario, &mut digests)?
         ));
     }
@@ -461,7 +483,7 @@ pub fn sweep_with_progress(
     let ncases = want.len();
 
     let (mut journal, text) = Journal::open(&opts.out)?;
-    let state = resume(&opts.out, &text, &want, &mark)?;
+    let state = resume(&opts.out, &text, &want, &mark, study.load_sharing)?;
     if state.foreign > 0 && !opts.discard_stale {
         return Err(SweepError::Stale {
             path: opts.out.display().to_string(),
@@ -523,6 +545,20 @@ pub fn sweep_with_progress(
             e.insert(v);
         }
     }
+    // The axle groups of each vehicle whose load sharing the study measures.
+    let mut sets: HashMap<String, Vec<AxleSet>> = HashMap::new();
+    if study.load_sharing {
+        for (_, cs, _) in &work {
+            let name = &cs[0].scenario.vehicle;
+            if !sets.contains_key(name) {
+                let d = crate::vehicle::description(name).map_err(|e| SweepError::Vehicle {
+                    name: name.clone(),
+                    source: Box::new(e),
+                })?;
+                sets.insert(name.clone(), axle_sets(&d));
+            }
+        }
+    }
     let todo: usize = work.iter().map(|w| w.1.len()).sum();
     progress.start(todo as u64);
     let pool = {
@@ -541,6 +577,7 @@ pub fn sweep_with_progress(
     std::thread::scope(|scope| {
         let work = &work;
         let vehicles = &vehicles;
+        let sets = &sets;
         let (stop, mark) = (&stop, &mark);
         scope.spawn(move || {
             pool.install(|| {
@@ -550,11 +587,17 @@ pub fn sweep_with_progress(
                         if stop.load(Ordering::Relaxed) {
                             return;
                         }
-                        let result = run_item(*mode, cs, *n_max, &vehicles[&key(&cs[0].scenario)]);
+                        let s0 = &cs[0].scenario;
+                        let v = &vehicles[&key(s0)];
+                        let result = match sets.get(&s0.vehicle) {
+                            Some(sets) => run_sharing(cs, v, sets),
+                            None => run_item(*mode, cs, *n_max, v),
+                        };
                         let msg = result.map(|r| {
                             let mut text = String::new();
-                            for (c, sp) in cs.iter().zip(&r.spans) {
-                                text.push_str(&rows(c, mark, r.dt, sp));
+                            for (i, (c, sp)) in cs.iter().zip(&r.spans).enumerate() {
+                                let sharing = r.sharing.get(i).map(Vec::as_slice);
+                                text.push_str(&rows(c, mark, r.dt, sp, sharing));
                             }
                             (text, r.crossings, r.steps)
                         });
@@ -637,13 +680,46 @@ pub fn sweep_with_progress(
     Ok(report)
 }
 
-/// What one work item gives: its time step, each case's span results, the crossings it took
-/// and the time steps integrated.
+/// What one work item gives: its time step, each case's span results (and load sharing,
+/// when measured), the crossings it took and the time steps integrated.
 struct ItemResult {
     dt: f64,
     spans: Vec<Vec<crate::crossing::response::SpanResult>>,
+    sharing: Vec<Vec<GroupSharing>>,
     crossings: usize,
     steps: u64,
+}
+
+/// Compute the cases `cs` (one vehicle) one crossing each, watched by a [`LoadSharing`] of
+/// the vehicle's groups `sets`: the crossing `vbi run --load-sharing` makes at the case's
+/// step (its own `dt_s`, else the default rule).
+fn run_sharing(
+    cs: &[&Case],
+    v: &LinearVehicle,
+    sets: &[AxleSet],
+) -> Result<ItemResult, BatchError> {
+    let mut out = ItemResult {
+        dt: 0.0,
+        spans: Vec::with_capacity(cs.len()),
+        sharing: Vec::with_capacity(cs.len()),
+        crossings: 0,
+        steps: 0,
+    };
+    for c in cs {
+        let sys = c.scenario.couple(v.clone())?;
+        let mut obs = LoadSharing::new(sets.to_vec());
+        let r = cross_observed(&sys, &c.scenario.options(false), &mut obs).map_err(|e| match e {
+            CrossError::Integration(e) => BatchError::Integration(e),
+            // The load-sharing observer keeps sums in memory and never fails.
+            CrossError::History(e) => unreachable!("load sharing: {e}"),
+        })?;
+        out.dt = r.dt;
+        out.crossings += 1;
+        out.steps += r.steps as u64;
+        out.spans.push(r.span_results);
+        out.sharing.push(obs.result());
+    }
+    Ok(out)
 }
 
 /// Compute one work item.
@@ -687,6 +763,7 @@ fn run_item(
     Ok(ItemResult {
         dt,
         spans: case_results,
+        sharing: Vec::new(),
         crossings: n,
         steps,
     })

@@ -6,12 +6,14 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use super::SweepError;
+use crate::crossing::load_sharing::GroupSharing;
 use crate::crossing::response::SpanResult;
+use crate::bridge::profile::RoughnessTracks;
 use crate::crossing::scenario::BridgeModel;
 use crate::study::Case;
 
 /// Columns of a sweep file.
-pub const HEADER: &str = "case,case_id,bridge_id,vehicle,static_loads,bridge,bridge_file,spans,span_length_m,mass_per_length_kg_m,flexural_rigidity_nm2,modes,damping_ratio,speed_kmh,hog_mm,hog_csv,roughness,roughness_joints,realization,seed,profile_csv,approach_m,departure_m,dt_s,static_method,span,daf,daf_deflection,max_total_moment_nm,max_static_moment_nm,max_total_deflection_m,max_static_deflection_m,max_abs_acceleration_ms2,error,study_id,study_cases,platoon,gap_m";
+pub const HEADER: &str = "case,case_id,bridge_id,vehicle,static_loads,bridge,bridge_file,spans,span_length_m,mass_per_length_kg_m,flexural_rigidity_nm2,modes,damping_ratio,speed_kmh,hog_mm,hog_csv,roughness,roughness_joints,realization,seed,profile_csv,approach_m,departure_m,dt_s,static_method,span,daf,daf_deflection,max_total_moment_nm,max_static_moment_nm,max_total_deflection_m,max_static_deflection_m,max_abs_acceleration_ms2,error,study_id,study_cases,platoon,gap_m,lane_offset_m,torsional_rigidity_nm2,polar_inertia_kg_m,roughness_tracks,lsc_max,peak_dlsc_max,load_sharing";
 
 /// The header before the bridge columns (`bridge_id`, `bridge`, `bridge_file`) and per-span
 /// properties: recognized only to say why such a file is refused.
@@ -21,12 +23,21 @@ const HEADER_BEFORE_BRIDGES: &str = "case,case_id,vehicle,static_loads,spans,spa
 /// such a file is refused.
 const HEADER_BEFORE_TRAFFIC: &str = "case,case_id,bridge_id,vehicle,static_loads,bridge,bridge_file,spans,span_length_m,mass_per_length_kg_m,flexural_rigidity_nm2,modes,damping_ratio,speed_kmh,hog_mm,hog_csv,roughness,roughness_joints,realization,seed,profile_csv,approach_m,departure_m,dt_s,static_method,span,daf,daf_deflection,max_total_moment_nm,max_static_moment_nm,max_total_deflection_m,max_static_deflection_m,max_abs_acceleration_ms2,error,study_id,study_cases";
 
+/// The header before the deck columns (lane offset, torsion, wheel tracks) and the load
+/// sharing: recognized only to say why such a file is refused.
+const HEADER_BEFORE_DECK: &str = "case,case_id,bridge_id,vehicle,static_loads,bridge,bridge_file,spans,span_length_m,mass_per_length_kg_m,flexural_rigidity_nm2,modes,damping_ratio,speed_kmh,hog_mm,hog_csv,roughness,roughness_joints,realization,seed,profile_csv,approach_m,departure_m,dt_s,static_method,span,daf,daf_deflection,max_total_moment_nm,max_static_moment_nm,max_total_deflection_m,max_static_deflection_m,max_abs_acceleration_ms2,error,study_id,study_cases,platoon,gap_m";
+
 /// Why a file whose first line is `head` (not [`HEADER`]) is not a sweep file of this version.
 pub(super) fn header_mismatch(head: &str) -> String {
     if head.trim_end() == HEADER_BEFORE_BRIDGES {
         "is a sweep file of an older vbi, without the bridge columns (bridge_id, bridge, \
          bridge_file; mass, rigidity and damping of each span's own): its rows cannot say \
          what bridge they are. Run the study again into a new file"
+            .into()
+    } else if head.trim_end() == HEADER_BEFORE_DECK {
+        "is a sweep file of an older vbi, without the deck and load-sharing columns \
+         (lane_offset_m, torsional_rigidity_nm2, polar_inertia_kg_m, roughness_tracks, lsc_max, \
+         peak_dlsc_max, load_sharing). Run the study again into a new file"
             .into()
     } else if head.trim_end() == HEADER_BEFORE_TRAFFIC {
         "is a sweep file of an older vbi, without the traffic columns (platoon, gap_m). Run \
@@ -38,7 +49,7 @@ pub(super) fn header_mismatch(head: &str) -> String {
 }
 
 /// Number of columns of [`HEADER`].
-pub const COLUMNS: usize = 38;
+pub const COLUMNS: usize = 45;
 /// Column of the case index.
 pub(super) const CASE: usize = 0;
 /// Column of the case identity.
@@ -60,6 +71,12 @@ pub(super) const STUDY_CASES: usize = 35;
 /// The traffic columns, appended after the study's: the platoon's vehicle count and gap
 /// (empty without a platoon).
 pub(super) const TRAFFIC: std::ops::Range<usize> = 36..38;
+/// The deck columns, after the traffic's: lane offset, torsion data (empty where the spans
+/// do not twist) and how the wheel tracks' roughness relates (empty on a smooth road).
+pub(super) const DECK: std::ops::Range<usize> = 38..42;
+/// The load-sharing result columns, last (empty unless the study asks for them, and for a
+/// vehicle without axle groups).
+pub(super) const SHARING: std::ops::Range<usize> = 42..45;
 
 /// The study a row belongs to: its identity (a hash of every case identity in grid order) and
 /// its number of cases, so that `merge` can tell shards of one study and name missing cases.
@@ -152,13 +169,66 @@ pub(super) fn traffic_inputs(case: &Case) -> [String; 2] {
     }
 }
 
-/// Format one case's rows.
-pub fn rows(case: &Case, study: &StudyMark, dt: f64, spans: &[SpanResult]) -> String {
+/// The deck columns of `case` ([`DECK`]).
+pub(super) fn deck_inputs(case: &Case) -> [String; 4] {
+    let s = &case.scenario;
+    let opt = |v: Option<f64>| v.map_or(String::new(), |x| x.to_string());
+    [
+        s.lane_offset_m.to_string(),
+        opt(s.torsional_rigidity_nm2),
+        opt(s.polar_inertia_kg_m),
+        s.roughness.map_or(String::new(), |_| match s.roughness_tracks {
+            RoughnessTracks::Same => "Same".to_string(),
+            RoughnessTracks::Independent => "Independent".to_string(),
+            RoughnessTracks::Correlated { coherence } => format!("Correlated({coherence})"),
+        }),
+    ]
+}
+
+/// The load-sharing columns ([`SHARING`]) of a case's groups: the largest `LSC_i` and peak
+/// `DLSC_i` of any axle of any group, and every group as `NAME LSC PEAK_DLSC` (the group's
+/// largest of each), `;` between groups. Empty without a measure or without groups.
+pub(super) fn sharing_columns(sharing: Option<&[GroupSharing]>) -> [String; 3] {
+    match sharing {
+        Some(groups) if !groups.is_empty() => {
+            let max = |f: fn(&GroupSharing) -> f64| {
+                groups.iter().map(f).fold(f64::NEG_INFINITY, f64::max)
+            };
+            [
+                max(GroupSharing::max_lsc).to_string(),
+                max(GroupSharing::max_peak_dlsc).to_string(),
+                groups
+                    .iter()
+                    .map(|g| {
+                        format!(
+                            "{} {} {}",
+                            field_text(&g.name).replace(' ', "_"),
+                            g.max_lsc(),
+                            g.max_peak_dlsc()
+                        )
+                    })
+                    .collect::<Vec<_>>()
+                    .join(";"),
+            ]
+        }
+        _ => [String::new(), String::new(), String::new()],
+    }
+}
+
+/// Format one case's rows, with the load sharing of its vehicle's groups when measured.
+pub fn rows(
+    case: &Case,
+    study: &StudyMark,
+    dt: f64,
+    spans: &[SpanResult],
+    sharing: Option<&[GroupSharing]>,
+) -> String {
     let mut out = String::new();
+    let sharing = sharing_columns(sharing).join(",");
     for r in spans {
         let _ = writeln!(
             out,
-            "{},{},{},{},{},{},{},{},,{},{},{}",
+            "{},{},{},{},{},{},{},{},,{},{},{},{},{sharing}",
             inputs(case, r.index, Some(dt)).join(","),
             r.daf,
             r.daf_deflection,
@@ -170,6 +240,7 @@ pub fn rows(case: &Case, study: &StudyMark, dt: f64, spans: &[SpanResult]) -> St
             study.id,
             study.cases,
             traffic_inputs(case).join(","),
+            deck_inputs(case).join(","),
         );
     }
     out
@@ -181,13 +252,15 @@ pub fn failed_rows(case: &Case, study: &StudyMark, reason: &str) -> String {
     for k in 1..=case.scenario.lengths().len() {
         let _ = writeln!(
             out,
-            "{}{},{},{},{},{}",
+            "{}{},{},{},{},{},{}{}",
             inputs(case, k, None).join(","),
             ",".repeat(RESULTS.len()),
             field_text(reason),
             study.id,
             study.cases,
             traffic_inputs(case).join(","),
+            deck_inputs(case).join(","),
+            ",".repeat(SHARING.len()),
         );
     }
     out
@@ -336,6 +409,7 @@ mod tests {
     #[test]
     fn older_files_are_refused_by_name() {
         assert!(header_mismatch(HEADER_BEFORE_BRIDGES).contains("older vbi"));
+        assert!(header_mismatch(HEADER_BEFORE_DECK).contains("deck and load-sharing columns"));
         assert!(header_mismatch("x,y").contains("header differs"));
     }
 
@@ -354,5 +428,16 @@ mod tests {
             ("error", "study_id", "study_cases")
         );
         assert_eq!(&h[TRAFFIC], ["platoon", "gap_m"]);
+        assert_eq!(
+            &h[DECK],
+            [
+                "lane_offset_m",
+                "torsional_rigidity_nm2",
+                "polar_inertia_kg_m",
+                "roughness_tracks"
+            ]
+        );
+        assert_eq!(&h[SHARING], ["lsc_max", "peak_dlsc_max", "load_sharing"]);
+        assert_eq!(SHARING.end, COLUMNS);
     }
 }
