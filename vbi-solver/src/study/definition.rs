@@ -384,7 +384,10 @@ impl Study {
                 "torsional_rigidity_nm2",
                 repeated(&self.torsional_rigidity_nm2, num),
             ),
-            ("polar_inertia_kg_m", repeated(&self.polar_inertia_kg_m, num)),
+            (
+                "polar_inertia_kg_m",
+                repeated(&self.polar_inertia_kg_m, num),
+            ),
             ("lane_offset_m", repeated(&self.lane_offset_m, num)),
             ("speed_kmh", repeated(&self.speed_kmh, num)),
             ("hog_mm", repeated(&self.hog_mm, num)),
@@ -523,17 +526,18 @@ impl Study {
         if gj.is_empty() && ip.is_empty() {
             return Ok(vec![None]);
         }
-        let pick = |axis: &[f64], base: Option<f64>, name: &'static str, other: &str| {
-            match (axis.is_empty(), base) {
-                (false, _) => Ok(axis.to_vec()),
-                (true, Some(b)) => Ok(vec![b]),
-                (true, None) => Err(field(
-                    name,
-                    format!(
-                        "the `{other}` axis needs `{name}` too (an axis or the base                          scenario's): a span twists with both"
-                    ),
-                )),
-            }
+        let pick = |axis: &[f64], base: Option<f64>, name: &'static str, other: &str| match (
+            axis.is_empty(),
+            base,
+        ) {
+            (false, _) => Ok(axis.to_vec()),
+            (true, Some(b)) => Ok(vec![b]),
+            (true, None) => Err(field(
+                name,
+                format!(
+                    "the `{other}` axis needs `{name}` too (an axis or the base                          scenario's): a span twists with both"
+                ),
+            )),
         };
         let gjs = pick(
             gj,

@@ -5,9 +5,10 @@ use std::path::{Path, PathBuf};
 
 use kane_core::numeric::LinearVehicle;
 use vbi_solver::bridge::profile::IsoClass;
-use vbi_solver::crossing::scenario::Scenario;
+use vbi_solver::crossing::scenario::{BridgeModel, Scenario};
 use vbi_solver::study::Study;
 use vbi_solver::study::batch::{Mode, direct, plan, run_group};
+use vbi_solver::study::sweep::SweepTable;
 use vbi_solver::study::sweep::{Shard, SweepOptions, merge, summary_path, sweep};
 
 fn vehicle(name: &str) -> LinearVehicle {
@@ -450,5 +451,329 @@ fn sweeps_over_platoons() {
     // Two vehicles 4 m apart load a 20 m span together: its static moment is larger.
     let two = direct(&cases[2].scenario, &v).unwrap();
     assert!(two.span_results[0].max_static_moment_nm > alone.span_results[0].max_static_moment_nm);
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+/// The rows of case `index` of sweep table `t`: `(span, daf, moment, deflection DAF)` parsed.
+fn case_rows(t: &vbi_solver::study::sweep::SweepTable, index: usize) -> Vec<Vec<String>> {
+    let cc = t.col("case").unwrap();
+    t.rows
+        .iter()
+        .filter(|r| r[cc] == index.to_string())
+        .cloned()
+        .collect()
+}
+
+/// Every result column of a case's rows equals its scenario run alone as `vbi run` runs it
+/// (`Scenario::run`, at the study's fixed step so that no halving makes the two differ): the
+/// sweep file's numbers print in round-trip form, so equality is bit for bit, except for the
+/// cases `superposed` says a group's superposition computed, which agrees with direct runs to
+/// about 1e-12 (`superposition_equals_direct_runs`; 1e-9 relative here).
+fn assert_rows_are_runs(
+    t: &vbi_solver::study::sweep::SweepTable,
+    cases: &[vbi_solver::study::Case],
+    superposed: impl Fn(&vbi_solver::study::Case) -> bool,
+) {
+    let col = |n: &str| t.col(n).unwrap();
+    for c in cases {
+        let tol = if superposed(c) { 1e-9 } else { 0.0 };
+        let same = |a: f64, b: f64| (a - b).abs() <= tol * b.abs();
+        let run = c.scenario.run(false).unwrap();
+        let rows = case_rows(t, c.index);
+        assert_eq!(
+            rows.len(),
+            run.crossing.span_results.len(),
+            "case {}",
+            c.index
+        );
+        for (r, s) in rows.iter().zip(&run.crossing.span_results) {
+            let num = |n: &str| r[col(n)].parse::<f64>().unwrap();
+            let what = format!("case {} span {}", c.index, s.index);
+            assert_eq!(r[col("span")], s.index.to_string(), "{what}");
+            assert!(
+                same(num("daf"), s.daf),
+                "{what} daf: {} vs {}",
+                num("daf"),
+                s.daf
+            );
+            assert!(
+                same(num("daf_deflection"), s.daf_deflection),
+                "{what} daf_deflection: {} vs {}",
+                num("daf_deflection"),
+                s.daf_deflection
+            );
+            assert!(
+                same(num("max_total_moment_nm"), s.max_total_moment_nm),
+                "{what} max_total_moment_nm: {} vs {}",
+                num("max_total_moment_nm"),
+                s.max_total_moment_nm
+            );
+            assert!(
+                same(num("max_static_moment_nm"), s.max_static_moment_nm),
+                "{what} max_static_moment_nm: {} vs {}",
+                num("max_static_moment_nm"),
+                s.max_static_moment_nm
+            );
+            let a = num("max_abs_acceleration_ms2");
+            assert!(
+                same(a, s.max_abs_acceleration),
+                "{what} acceleration: {a} vs {}",
+                s.max_abs_acceleration
+            );
+        }
+    }
+}
+
+/// A sweep over the bridge model: each case's rows name its model and equal its scenario run
+/// alone, and the two models give different numbers (a continuous girder's span is stiffer).
+#[test]
+fn sweeps_over_the_bridge_model() {
+    let st = Study {
+        base: Scenario {
+            vehicle: "sa5".into(),
+            spans: 2,
+            span_length_m: 16.0,
+            modes: 4,
+            dt_s: Some(1.0e-3),
+            ..Scenario::default()
+        },
+        bridge: vec![BridgeModel::Simple, BridgeModel::Continuous],
+        speed_kmh: vec![80.0, 100.0],
+        ..Study::default()
+    };
+    let d = dir("bridge-axis");
+    let a = d.join("a.csv");
+    sweep(&st, &opts(&a, 2), &resolve).unwrap();
+    let t = SweepTable::read(&a).unwrap();
+    let cases = st.cases().unwrap();
+    assert_eq!(cases.len(), 4);
+    let cb = t.col("bridge").unwrap();
+    for (c, model) in cases
+        .iter()
+        .zip(["Simple", "Simple", "Continuous", "Continuous"])
+    {
+        assert!(
+            case_rows(&t, c.index).iter().all(|r| r[cb] == model),
+            "case {}",
+            c.index
+        );
+    }
+    assert_rows_are_runs(&t, &cases, |_| false);
+    let daf = t.f64s("daf");
+    assert_ne!(daf[0], daf[4], "simple and continuous spans differ");
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+/// A sweep over the deck's torsion and the lane: the 3-D SA5 off the centre line of twisting
+/// spans, over hogs too, so that a group holds more cases than superposition has components
+/// (superposition would put the vehicle on the centre line: those cases must run directly).
+/// Every case equals its scenario run alone, and the rows carry the deck's inputs.
+#[test]
+fn sweeps_over_the_lane_and_the_torsion() {
+    let st = Study {
+        base: Scenario {
+            vehicle: "sa5-3d".into(),
+            spans: 2,
+            span_length_m: 16.0,
+            modes: 4,
+            dt_s: Some(1.0e-3),
+            ..Scenario::default()
+        },
+        torsional_rigidity_nm2: vec![2.0e9, 2.0e10],
+        polar_inertia_kg_m: vec![1.5e5],
+        lane_offset_m: vec![0.0, 1.75],
+        hog_mm: vec![0.0, 10.0, 20.0, 30.0],
+        ..Study::default()
+    };
+    let d = dir("deck-axes");
+    let a = d.join("a.csv");
+    sweep(&st, &opts(&a, 2), &resolve).unwrap();
+    let t = SweepTable::read(&a).unwrap();
+    let cases = st.cases().unwrap();
+    assert_eq!(cases.len(), 2 * 2 * 4);
+    let (cl, cg, ci) = (
+        t.col("lane_offset_m").unwrap(),
+        t.col("torsional_rigidity_nm2").unwrap(),
+        t.col("polar_inertia_kg_m").unwrap(),
+    );
+    for c in &cases {
+        for r in case_rows(&t, c.index) {
+            let s = &c.scenario;
+            assert_eq!(r[cl], s.lane_offset_m.to_string());
+            assert_eq!(r[cg], s.torsional_rigidity_nm2.unwrap().to_string());
+            assert_eq!(r[ci], s.polar_inertia_kg_m.unwrap().to_string());
+        }
+    }
+    // The centred cases' groups of four hogs are superposed; the cases off the centre line
+    // run directly, bit for bit.
+    assert_rows_are_runs(&t, &cases, |c| c.scenario.lane_offset_m == 0.0);
+    // The lane moves the moments of a twisting deck: case 0 (centred, soft) against case 4
+    // (1.75 m off, soft), same hog.
+    let m = t.f64s("max_total_moment_nm");
+    assert_ne!(m[0], m[2 * 4]);
+    // A resume finds every case done.
+    let r = sweep(&st, &opts(&a, 1), &resolve).unwrap();
+    assert_eq!((r.resumed, r.computed), (cases.len(), 0));
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+/// Bad values of the new axes are refused naming the axis (the field of the case's scenario,
+/// or the study's field for an axis that needs its partner).
+#[test]
+fn bad_deck_axes_are_refused_by_name() {
+    let base = Study {
+        base: Scenario {
+            spans: 1,
+            ..Scenario::default()
+        },
+        ..Study::default()
+    };
+    let chain = |e: &dyn std::error::Error| {
+        let mut s = e.to_string();
+        let mut cur = e.source();
+        while let Some(c) = cur {
+            s += &format!(": {c}");
+            cur = c.source();
+        }
+        s
+    };
+    let err = |st: Study| chain(&st.cases().unwrap_err());
+    let e = err(Study {
+        lane_offset_m: vec![0.0, 60.0],
+        ..base.clone()
+    });
+    assert!(
+        e.contains("study case 1") && e.contains("`lane_offset_m`"),
+        "{e}"
+    );
+    let e = err(Study {
+        torsional_rigidity_nm2: vec![1.0e10],
+        ..base.clone()
+    });
+    assert!(
+        e.starts_with("study field `polar_inertia_kg_m`")
+            && e.contains("`torsional_rigidity_nm2` axis"),
+        "{e}"
+    );
+    let e = err(Study {
+        torsional_rigidity_nm2: vec![1.0e10],
+        polar_inertia_kg_m: vec![-1.0],
+        ..base.clone()
+    });
+    assert!(e.contains("`polar_inertia_kg_m`"), "{e}");
+    let e = err(Study {
+        bridge: vec![BridgeModel::Simple, BridgeModel::Simple],
+        ..base.clone()
+    });
+    assert_eq!(
+        e,
+        "study field `bridge`: the value Simple appears more than once"
+    );
+    let e = err(Study {
+        lane_offset_m: vec![1.0, 1.0],
+        ..base.clone()
+    });
+    assert!(e.starts_with("study field `lane_offset_m`"), "{e}");
+    // Torsion is for simple spans: a continuous girder's case names the field.
+    let e = err(Study {
+        bridge: vec![BridgeModel::Simple, BridgeModel::Continuous],
+        torsional_rigidity_nm2: vec![1.0e10],
+        polar_inertia_kg_m: vec![1.0e5],
+        ..base
+    });
+    assert!(
+        e.contains("study case 1") && e.contains("`torsional_rigidity_nm2`"),
+        "{e}"
+    );
+}
+
+/// With `load_sharing`, every case's rows carry the load sharing of its vehicle's groups,
+/// equal to the crossing `vbi run --load-sharing` observes (`Scenario::run_observed` with a
+/// `LoadSharing` of the same groups), bit for bit; a vehicle without groups leaves them empty.
+/// A file written without the measure is not resumed by a study that asks for it.
+#[test]
+fn sweeps_measure_the_load_sharing() {
+    use vbi_solver::crossing::load_sharing::{LoadSharing, axle_sets};
+    let st = Study {
+        base: Scenario {
+            spans: 1,
+            span_length_m: 16.0,
+            modes: 4,
+            dt_s: Some(1.0e-3),
+            roughness: Some(IsoClass::B),
+            ..Scenario::default()
+        },
+        vehicle: vec![
+            "rigid-3-walking-beam".into(),
+            "rigid-3".into(),
+            "quarter-car".into(),
+        ],
+        speed_kmh: vec![60.0, 90.0],
+        load_sharing: true,
+        ..Study::default()
+    };
+    let d = dir("sharing");
+    let a = d.join("a.csv");
+    sweep(&st, &opts(&a, 2), &resolve).unwrap();
+    let t = SweepTable::read(&a).unwrap();
+    let (cm, cp, cd) = (
+        t.col("lsc_max").unwrap(),
+        t.col("peak_dlsc_max").unwrap(),
+        t.col("load_sharing").unwrap(),
+    );
+    for c in st.cases().unwrap() {
+        let desc = vbi_solver::vehicle::description(&c.scenario.vehicle).unwrap();
+        let mut obs = LoadSharing::new(axle_sets(&desc));
+        let run = c.scenario.run_observed(&mut obs).unwrap();
+        let groups = obs.result();
+        let rows = case_rows(&t, c.index);
+        assert_eq!(rows.len(), 1);
+        let r = &rows[0];
+        assert_eq!(
+            r[t.col("daf").unwrap()].parse::<f64>().unwrap(),
+            run.crossing.span_results[0].daf
+        );
+        if groups.is_empty() {
+            assert_eq!(
+                (&*r[cm], &*r[cp], &*r[cd]),
+                ("", "", ""),
+                "{}",
+                c.scenario.vehicle
+            );
+            continue;
+        }
+        let lsc = groups
+            .iter()
+            .map(|g| g.max_lsc())
+            .fold(f64::NEG_INFINITY, f64::max);
+        let dlsc = groups
+            .iter()
+            .map(|g| g.max_peak_dlsc())
+            .fold(f64::NEG_INFINITY, f64::max);
+        assert_eq!(r[cm].parse::<f64>().unwrap(), lsc, "{}", c.scenario.vehicle);
+        assert_eq!(
+            r[cp].parse::<f64>().unwrap(),
+            dlsc,
+            "{}",
+            c.scenario.vehicle
+        );
+        let detail: Vec<String> = groups
+            .iter()
+            .map(|g| format!("{} {} {}", g.name, g.max_lsc(), g.max_peak_dlsc()))
+            .collect();
+        assert_eq!(r[cd], detail.join(";"));
+        // The instantaneous share of one axle exceeds its mean share on a rough road.
+        assert!(dlsc > lsc, "{}: {lsc} {dlsc}", c.scenario.vehicle);
+    }
+    // The same study without the measure: its cases are other cases, and the file is refused.
+    let without = Study {
+        load_sharing: false,
+        ..st
+    };
+    let e = sweep(&without, &opts(&a, 1), &resolve).unwrap_err();
+    assert!(
+        matches!(e, vbi_solver::study::sweep::SweepError::Stale { .. }),
+        "{e}"
+    );
     let _ = std::fs::remove_dir_all(&d);
 }

@@ -14,8 +14,8 @@ use std::path::{Path, PathBuf};
 
 use super::SweepError;
 use super::table::{
-    CASE, CASE_ID, COLUMNS, DECK, DT, ERROR, HEADER, RESULTS, SHARING, SPAN, STUDY_CASES,
-    STUDY_ID, StudyMark, TRAFFIC, deck_inputs, header_mismatch, inputs, traffic_inputs,
+    CASE, CASE_ID, COLUMNS, DECK, DT, ERROR, HEADER, RESULTS, SHARING, SPAN, STUDY_CASES, STUDY_ID,
+    StudyMark, TRAFFIC, deck_inputs, header_mismatch, inputs, traffic_inputs,
 };
 use crate::files::{self, AtomicFile, FileError};
 use crate::study::Case;

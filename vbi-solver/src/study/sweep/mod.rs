@@ -344,8 +344,7 @@ fn prefix_key(s: &Scenario) -> Option<String> {
 /// wheel tracks, so a lane offset or wheel tracks of their own run directly.
 fn superposable(s: &Scenario) -> bool {
     use crate::bridge::profile::RoughnessTracks;
-    s.lane_offset_m == 0.0
-        && (s.roughness.is_none() || s.roughness_tracks == RoughnessTracks::Same)
+    s.lane_offset_m == 0.0 && (s.roughness.is_none() || s.roughness_tracks == RoughnessTracks::Same)
 }
 
 /// How each case of `cases` (grid order) is computed. Decided on whole groups and the whole
@@ -708,11 +707,12 @@ fn run_sharing(
     for c in cs {
         let sys = c.scenario.couple(v.clone())?;
         let mut obs = LoadSharing::new(sets.to_vec());
-        let r = cross_observed(&sys, &c.scenario.options(false), &mut obs).map_err(|e| match e {
-            CrossError::Integration(e) => BatchError::Integration(e),
-            // The load-sharing observer keeps sums in memory and never fails.
-            CrossError::History(e) => unreachable!("load sharing: {e}"),
-        })?;
+        let r =
+            cross_observed(&sys, &c.scenario.options(false), &mut obs).map_err(|e| match e {
+                CrossError::Integration(e) => BatchError::Integration(e),
+                // The load-sharing observer keeps sums in memory and never fails.
+                CrossError::History(e) => unreachable!("load sharing: {e}"),
+            })?;
         out.dt = r.dt;
         out.crossings += 1;
         out.steps += r.steps as u64;

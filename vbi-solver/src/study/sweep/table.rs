@@ -6,9 +6,9 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use super::SweepError;
+use crate::bridge::profile::RoughnessTracks;
 use crate::crossing::load_sharing::GroupSharing;
 use crate::crossing::response::SpanResult;
-use crate::bridge::profile::RoughnessTracks;
 use crate::crossing::scenario::BridgeModel;
 use crate::study::Case;
 
@@ -177,11 +177,12 @@ pub(super) fn deck_inputs(case: &Case) -> [String; 4] {
         s.lane_offset_m.to_string(),
         opt(s.torsional_rigidity_nm2),
         opt(s.polar_inertia_kg_m),
-        s.roughness.map_or(String::new(), |_| match s.roughness_tracks {
-            RoughnessTracks::Same => "Same".to_string(),
-            RoughnessTracks::Independent => "Independent".to_string(),
-            RoughnessTracks::Correlated { coherence } => format!("Correlated({coherence})"),
-        }),
+        s.roughness
+            .map_or(String::new(), |_| match s.roughness_tracks {
+                RoughnessTracks::Same => "Same".to_string(),
+                RoughnessTracks::Independent => "Independent".to_string(),
+                RoughnessTracks::Correlated { coherence } => format!("Correlated({coherence})"),
+            }),
     ]
 }
 
