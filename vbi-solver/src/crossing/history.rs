@@ -17,8 +17,9 @@ pub struct Layout {
     /// Vehicle DOF names.
     pub vehicle_names: Vec<String>,
     /// Names of the columns of the scenario's sections and support reactions
-    /// ([`crate::crossing::sections::SectionsTap::columns`]), after the vehicle's; empty
-    /// without `sections_m`.
+    /// ([`crate::crossing::sections::SectionsTap::columns`]), then of the twist and edge
+    /// girders ([`crate::crossing::torsion::TwistObserver::columns`]), after the vehicle's;
+    /// empty without `sections_m`, torsion data and `deck_girders`.
     pub sections: Vec<String>,
 }
 
@@ -103,7 +104,7 @@ pub struct History {
     pub vehicle_names: Vec<String>,
     /// Tyre names ([`kane_core::numeric::Tyre::label`]).
     pub tyre_names: Vec<String>,
-    /// The sections' and reactions' columns ([`Layout::sections`]): `sections[c][n]`.
+    /// The sections', reactions' and twist's columns ([`Layout::sections`]): `sections[c][n]`.
     pub sections: Vec<Vec<f64>>,
     /// Their names.
     pub section_names: Vec<String>,
@@ -202,7 +203,7 @@ impl History {
 
 /// Streams a history as CSV, one row per step as it is computed: `t_s`, then per span
 /// `M{k}_nm,y{k}_m,a{k}_ms2`, per tyre `F{i}_{axle}_n`, per vehicle DOF its name, then the
-/// sections' and reactions' columns ([`Layout::sections`]). Time in the shortest form that
+/// sections', reactions' and twist's columns ([`Layout::sections`]). Time in the shortest form that
 /// reads back exactly, the rest in exponent form.
 pub struct HistoryCsv<W: Write> {
     out: W,

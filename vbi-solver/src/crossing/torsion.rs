@@ -17,6 +17,13 @@
 //! inertia and damping, and it is the static one at rest. On a span without torsion data the
 //! deck is taken rigid in torsion (Courbon's own assumption) and `M_e` is the quasi-static
 //! one of the instantaneous tyre forces.
+//!
+//! **History columns** ([`TwistObserver`]): `theta{k}_rad`, the midspan twist of every span
+//! `k` that twists, then with `deck_girders` `Mleft{k}_nm` and `Mright{k}_nm`, the edge
+//! girders' midspan moments of every span, after the sections' columns. They are the values
+//! the run's extremes are taken from, so their extremes are the run's.
+
+use std::io;
 
 use serde::{Deserialize, Serialize};
 
@@ -24,6 +31,7 @@ use crate::bridge::block::BlockShape;
 pub use crate::bridge::deck::DeckGirders;
 use crate::bridge::span::{SpanModel, moment_influence};
 use crate::crossing::coupling::CoupledSystem;
+use crate::crossing::history::{Layout, Observer, Sample};
 use crate::crossing::integrate::State;
 use crate::crossing::response::StaticMethod;
 use crate::crossing::static_search::{self, Search};
@@ -425,5 +433,103 @@ fn static_torsion(sys: &CoupledSystem, tp: &TwistProbes, k: usize) -> StaticTors
     StaticTorsion {
         twist: rigidity.map(|_| twist),
         edge,
+    }
+}
+
+/// An observer that adds the twist and edge-girder columns of [`TwistProbes`] (see the module
+/// docs) to the history `inner` records, computed from each sample's state as the run's
+/// extremes are; without probes it passes everything through.
+pub struct TwistObserver<'o> {
+    inner: &'o mut dyn Observer,
+    probes: Option<TwistProbes>,
+    /// The spans that twist, 0-based.
+    twisting: Vec<usize>,
+    /// The sample's other columns, then these.
+    row: Vec<f64>,
+}
+
+impl<'o> TwistObserver<'o> {
+    /// `inner` with the columns of `probes`, if any.
+    pub fn new(inner: &'o mut dyn Observer, probes: Option<TwistProbes>) -> TwistObserver<'o> {
+        let twisting = probes.as_ref().map_or(Vec::new(), |p| {
+            (0..p.probes.len())
+                .filter(|&k| !matches!(p.probes[k].twist, Twist::Rigid))
+                .collect()
+        });
+        TwistObserver {
+            inner,
+            probes,
+            twisting,
+            row: Vec::new(),
+        }
+    }
+
+    /// The names of the columns this observer adds.
+    pub fn columns(&self) -> Vec<String> {
+        let Some(p) = &self.probes else {
+            return Vec::new();
+        };
+        let mut c: Vec<String> = self
+            .twisting
+            .iter()
+            .map(|k| format!("theta{}_rad", k + 1))
+            .collect();
+        if p.girders.is_some() {
+            for k in 1..=p.probes.len() {
+                c.push(format!("Mleft{k}_nm"));
+                c.push(format!("Mright{k}_nm"));
+            }
+        }
+        c
+    }
+}
+
+impl Observer for TwistObserver<'_> {
+    fn records(&self) -> bool {
+        self.inner.records()
+    }
+
+    fn begin(&mut self, layout: &Layout) -> io::Result<()> {
+        let mut layout = layout.clone();
+        layout.sections.extend(self.columns());
+        self.inner.begin(&layout)
+    }
+
+    fn sample(&mut self, sample: &Sample<'_>) -> io::Result<()> {
+        let (Some(p), Some(st)) = (&self.probes, sample.state) else {
+            return self.inner.sample(sample);
+        };
+        self.row.clear();
+        self.row.extend_from_slice(sample.sections);
+        // A span at rest (not reached, or retired) has no twist and no edge moment, as the
+        // run records it.
+        let active = |k: usize| st.span_active[k];
+        for &k in &self.twisting {
+            let th = if active(k) { p.eval(k, st).0 } else { None };
+            self.row.push(th.unwrap_or(0.0));
+        }
+        if let Some(g) = &p.girders {
+            for k in 0..p.probes.len() {
+                let e = match active(k) {
+                    true => match p.eval(k, st).1 {
+                        Some(me) => g.edge_moments(sample.midspan[k].moment, me),
+                        None => [0.0; 2],
+                    },
+                    false => [0.0; 2],
+                };
+                self.row.extend(e);
+            }
+        }
+        let row = std::mem::take(&mut self.row);
+        let r = self.inner.sample(&Sample {
+            sections: &row,
+            ..*sample
+        });
+        self.row = row;
+        r
+    }
+
+    fn progress(&mut self, step: usize, steps: usize) {
+        self.inner.progress(step, steps);
     }
 }

@@ -44,6 +44,11 @@ pub struct RunArgs {
     /// to the left (matters on a deck that twists).
     #[arg(long, value_name = "Y", allow_negative_numbers = true)]
     lane_offset_m: Option<f64>,
+    /// Sections, m from the first support, where the run also reports the extreme moments,
+    /// shears, deflections and accelerations with their DAF, and every support's reaction
+    /// (the scenario's `sections_m`; also history columns).
+    #[arg(long, value_name = "X,Y,...", allow_hyphen_values = true)]
+    sections_m: Option<String>,
     /// Upward hog at midspan, mm (default L/400).
     #[arg(long, value_name = "H", allow_negative_numbers = true)]
     hog_mm: Option<f64>,
@@ -335,6 +340,7 @@ Examples:
   vbi run --vehicle sa6 --spans 5 --speed-kmh 80
   vbi run --roughness B --seed 7 --history h.csv
   vbi run --platoon 2 --gap-m 10 --spans 3   # two B-doubles, 10 m from rear axle to front
+  vbi run --spans 2 --sections-m 14,28,42     # midspan, pier and midspan of 28 m spans
   vbi run --scenario s.ron --json > run.json",
         d.vehicle,
         d.spans,
@@ -346,6 +352,22 @@ Examples:
         Sig(d.mass_per_length_kg_m),
         Sig(d.flexural_rigidity_nm2),
     )
+}
+
+/// The sections of `--sections-m`: a comma list of numbers (the scenario's validation then
+/// refuses a section off the bridge or not finite, naming `sections_m`).
+fn parse_sections(list: &str) -> Result<Vec<f64>, CliError> {
+    list.split(',')
+        .map(|w| {
+            w.trim().parse::<f64>().map_err(|_| {
+                CliError::Input(format!(
+                    "option `--sections-m`: `{}` is not a number (give m from the first \
+                     support, comma-separated: --sections-m 14,28)",
+                    w.trim()
+                ))
+            })
+        })
+        .collect()
 }
 
 /// A road surface on the command line: `none` or an ISO 8608 class (parsed by the library).
@@ -393,6 +415,9 @@ impl RunArgs {
         }
         if let Some(h) = self.hog_mm {
             s.hog_mm = Some(h);
+        }
+        if let Some(list) = &self.sections_m {
+            s.sections_m = Some(parse_sections(list)?);
         }
         if let Some(Surface(r)) = self.roughness {
             s.roughness = r;

@@ -18,6 +18,7 @@ use crate::crossing::response::{
 use crate::crossing::sections::{
     SectionError, SectionResult, SectionsError, SectionsObserver, SectionsTap, cross_sections,
 };
+use crate::crossing::torsion::{TwistObserver, TwistProbes};
 use crate::crossing::traffic::Direction;
 use crate::vehicle;
 use crate::warning::Warning;
@@ -225,7 +226,14 @@ impl Scenario {
             }
             _ => None,
         };
-        let mut watched = SectionsObserver::new(obs, tap);
+        // The twist's columns after the sections' (the sections' observer sets the columns it
+        // passes on; the twist's appends to them).
+        let twist = obs
+            .records()
+            .then(|| TwistProbes::new(&sys, opts.static_method, sys.viaduct.deck_girders))
+            .flatten();
+        let mut twisted = TwistObserver::new(obs, twist);
+        let mut watched = SectionsObserver::new(&mut twisted, tap);
         let obs: &mut dyn Observer = &mut watched;
         let single = if scenario.lengths().len() > 1 {
             Some(scenario.single_span().couple(vehicle)?)
