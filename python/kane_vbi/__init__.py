@@ -146,7 +146,7 @@ def _observed(observer):
     return call
 
 
-def run(scenario=None, history=False, observer=None):
+def run(scenario=None, history=False, observer=None, load_sharing=False):
     """One crossing as ``vbi run --json`` runs it: ``scenario`` is a dict of scenario fields
     (missing ones take the defaults of ``vbi run``; unknown ones are refused) or a path to a
     RON scenario file; ``None`` runs the default scenario. Numbers and lists of numbers may be
@@ -170,10 +170,16 @@ def run(scenario=None, history=False, observer=None):
     values per span, forces per tyre, vehicle DOFs, the sections' and reactions' columns, as
     arrays) and ``{"event": "progress", "step",
     "steps"}`` now and then during every run, the compared run of the check too. An exception
-    it raises ends the run and propagates from ``run``."""
+    it raises ends the run and propagates from ``run``.
+
+    With ``load_sharing=True`` the dict also has ``"load_sharing"``, as
+    ``vbi run --load-sharing --json`` prints it: per axle group of the vehicle (a walking beam,
+    or a unit's axles of one role) its ``name``, ``axles``, each axle's load-sharing
+    coefficient ``lsc`` and its largest dynamic coefficient ``peak_dlsc`` over the run. One
+    vehicle only: a scenario with ``traffic`` or ``platoon`` is refused."""
     tables = _Tables({} if scenario is None else scenario)
     with tables as s:
-        text, h = _core.run(history=history,
+        text, h = _core.run(history=history, load_sharing=load_sharing,
                             observer=None if observer is None else _observed(observer),
                             **_source(s, "scenario"))
     doc = json.loads(text)

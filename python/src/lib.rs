@@ -14,12 +14,13 @@ use pyo3::exceptions::{PyArithmeticError, PyOSError, PyValueError};
 use pyo3::prelude::*;
 use serde::de::DeserializeOwned;
 use vbi_solver::crossing::coupling::CoupledSystem;
-use vbi_solver::crossing::history::{History, Layout, Observer, Sample};
+use vbi_solver::crossing::history::{History, Layout, Observer, Sample, Unobserved};
 use vbi_solver::crossing::integrate::{
     self, FastStepper, IntegrationError, Newmark, Stepper, check_parameters, default_dt,
 };
+use vbi_solver::crossing::load_sharing::{LoadSharing, axle_sets};
 use vbi_solver::crossing::response::{MidspanProbes, StaticMethod, static_peaks};
-use vbi_solver::crossing::scenario::{RunError, Scenario};
+use vbi_solver::crossing::scenario::{RunError, Scenario, ScenarioError, ScenarioRun};
 use vbi_solver::files::{FileError, MAX_DESCRIPTION_BYTES, read_text};
 use vbi_solver::study::Study;
 use vbi_solver::study::sweep::{SweepError, SweepOptions, resolve_vehicle, sweep};
@@ -178,29 +179,111 @@ type Histories = (
     Vec<String>,
 );
 
+/// The load sharing of the scenario's vehicle's axle groups, as `vbi run --load-sharing`
+/// measures it: refused, with its message, when several vehicles run.
+fn load_sharing(s: &Scenario) -> PyResult<LoadSharing> {
+    if s.traffic_count() > 1 {
+        return Err(InputError::new_err(
+            "load_sharing measures one vehicle's axle groups; the scenario runs several \
+             (`traffic` or `platoon`): run the vehicle alone",
+        ));
+    }
+    let d = vbi_solver::vehicle::description(&s.vehicle)
+        .map_err(|e| run_error(RunError::from(ScenarioError::from(e))))?;
+    Ok(LoadSharing::new(axle_sets(&d)))
+}
+
+/// An observer and, beside it, the load sharing of the vehicle's groups.
+struct Sharing<O> {
+    inner: O,
+    sharing: LoadSharing,
+}
+
+impl<O: Observer> Sharing<O> {
+    /// Run `s` watched by `self`: the run with the load sharing, and the inner observer.
+    fn run(mut self, py: Python<'_>, s: &Scenario) -> (Result<ScenarioRun, RunError>, O)
+    where
+        O: Send,
+    {
+        let r = py.detach(|| s.run_observed(&mut self));
+        let groups = self.sharing.result();
+        (r.map(|r| r.with_load_sharing(groups)), self.inner)
+    }
+}
+
+impl<O: Observer> Observer for Sharing<O> {
+    fn records(&self) -> bool {
+        true
+    }
+
+    fn begin(&mut self, layout: &Layout) -> std::io::Result<()> {
+        self.sharing.begin(layout)?;
+        self.inner.begin(layout)
+    }
+
+    fn sample(&mut self, s: &Sample<'_>) -> std::io::Result<()> {
+        self.sharing.sample(s)?;
+        self.inner.sample(s)
+    }
+
+    fn progress(&mut self, step: usize, steps: usize) {
+        self.inner.progress(step, steps);
+    }
+}
+
 /// `vbi run --json`: the JSON text of the run, and its time histories when asked. With an
 /// `observer` (a Python callable) every event of the crossing is handed to it as a dict
-/// ([`PyObserver`]); an exception it raises ends the run and propagates.
+/// ([`PyObserver`]); an exception it raises ends the run and propagates. With
+/// `load_sharing`, the document has the `load_sharing` of `vbi run --load-sharing --json`.
 #[pyfunction]
-#[pyo3(signature = (json=None, path=None, history=false, observer=None))]
+#[pyo3(signature = (json=None, path=None, history=false, observer=None, load_sharing=false))]
 fn run(
     py: Python<'_>,
     json: Option<&str>,
     path: Option<&str>,
     history: bool,
     observer: Option<Py<PyAny>>,
+    load_sharing: bool,
 ) -> PyResult<(String, Option<Histories>)> {
     let s = scenario(json, path)?;
-    let mut r = match observer {
-        None => py.detach(|| s.run(history)).map_err(run_error)?,
-        Some(callback) => {
-            let mut obs = PyObserver {
+    let sharing = match load_sharing {
+        true => Some(self::load_sharing(&s)?),
+        false => None,
+    };
+    let mut r = match (observer, sharing) {
+        (None, None) => py.detach(|| s.run(history)).map_err(run_error)?,
+        (None, Some(sharing)) if history => {
+            let inner = History::default();
+            let (r, h) = Sharing { inner, sharing }.run(py, &s);
+            let mut r = r.map_err(run_error)?;
+            r.crossing.history = Some(h);
+            r
+        }
+        (None, Some(sharing)) => {
+            let inner = Unobserved;
+            Sharing { inner, sharing }
+                .run(py, &s)
+                .0
+                .map_err(run_error)?
+        }
+        (Some(callback), sharing) => {
+            let obs = PyObserver {
                 callback,
                 history: history.then(History::default),
                 raised: None,
             };
-            let r = py.detach(|| s.run_observed(&mut obs));
-            if let Some(e) = obs.raised {
+            let (r, mut obs) = match sharing {
+                Some(sharing) => Sharing {
+                    inner: obs,
+                    sharing,
+                }
+                .run(py, &s),
+                None => {
+                    let mut obs = obs;
+                    (py.detach(|| s.run_observed(&mut obs)), obs)
+                }
+            };
+            if let Some(e) = obs.raised.take() {
                 return Err(e);
             }
             let mut r = r.map_err(run_error)?;

@@ -362,3 +362,24 @@ def test_an_observer_that_raises_stops_the_run():
         kane_vbi.run({"vehicle": "rigid-2", "spans": 1}, observer=observer)
     # Nothing was called after the exception: the run stopped there.
     assert seen.count("sample") == 10 and seen[-1] == "sample"
+
+
+def test_load_sharing_equals_the_command_line_s_by_group():
+    """`run(..., load_sharing=True)` has the `load_sharing` of `vbi run --load-sharing --json`,
+    group by group (matched by name), and refuses several vehicles as the command line does."""
+    scenario = {"vehicle": "rigid-3", "spans": 1, "span_length_m": 16.0, "modes": 4,
+                "dt_s": 1e-3, "roughness": "B"}
+    doc = kane_vbi.run(scenario, load_sharing=True)
+    cli = json.loads(vbi("run", "--vehicle", "rigid-3", "--spans", 1, "--span-length-m", 16,
+                         "--modes", 4, "--dt", 1e-3, "--roughness", "B", "--load-sharing",
+                         "--json"))
+    mine = {g["name"]: g for g in doc["load_sharing"]}
+    theirs = {g["name"]: g for g in cli["load_sharing"]}
+    assert mine.keys() == theirs.keys() and mine
+    for name in mine:
+        assert_same(mine[name], theirs[name], name)
+    assert_same(doc["spans"], cli["spans"], "spans")
+    # Without the option, no `load_sharing` key, as on the command line.
+    assert "load_sharing" not in kane_vbi.run(scenario)
+    with pytest.raises(kane_vbi.InputError, match="several"):
+        kane_vbi.run({**scenario, "platoon": {"vehicles": 2, "gap_m": 5.0}}, load_sharing=True)
