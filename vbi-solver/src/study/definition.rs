@@ -535,7 +535,8 @@ impl Study {
             (true, None) => Err(field(
                 name,
                 format!(
-                    "the `{other}` axis needs `{name}` too (an axis or the base                          scenario's): a span twists with both"
+                    "the `{other}` axis needs `{name}` too (an axis or the base \
+                     scenario's): a span twists with both"
                 ),
             )),
         };

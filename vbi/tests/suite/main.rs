@@ -5,6 +5,7 @@
 
 mod cli_corpus;
 mod codegen;
+mod deck_axes;
 mod run_numerics;
 mod run_text;
 mod schemas;
