@@ -28,6 +28,15 @@ def test_the_walk_through_runs(tmp_path, monkeypatch):
     assert at["history"]["section_columns"] == ["M_x7_nm", "V_x7_n", "y_x7_m", "a_x7_ms2",
                                                 "R1_n", "R2_n"]
     assert at["history"]["sections"].shape == (6, at["steps"] + 1)
+    tw = namespace["tw"]
+    assert tw["history"]["section_columns"] == ["theta1_rad", "Mleft1_nm", "Mright1_nm"]
+    assert abs(tw["history"]["sections"][0]).max() == tw["torsion"][0]["max_abs_twist_rad"]
+    shared = namespace["shared"]
+    assert [(g["name"], g["axles"]) for g in shared["load_sharing"]] == [
+        ("body.drive", ["drive_1", "drive_2"])]
+    lanes = namespace["lanes"]
+    assert [r["lane_offset_m"] for r in lanes] == [0, 1.75]
+    assert all(r["load_sharing"].startswith("body.drive ") for r in lanes)
     samples, watched = namespace["samples"], namespace["watched"]
     assert len(samples) == watched["steps"] + 1
     daf = max(e["moment"][0] for e in samples) / watched["spans"][0]["max_static_moment_nm"]
