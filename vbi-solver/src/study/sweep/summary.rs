@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use super::table::SweepTable;
 
 /// Input columns that identify a Monte Carlo cell (all inputs but realization and seed).
-const CELL_COLUMNS: [&str; 24] = [
+const CELL_COLUMNS: [&str; 28] = [
     "bridge_id",
     "vehicle",
     "static_loads",
@@ -32,6 +32,10 @@ const CELL_COLUMNS: [&str; 24] = [
     "span",
     "platoon",
     "gap_m",
+    "lane_offset_m",
+    "torsional_rigidity_nm2",
+    "polar_inertia_kg_m",
+    "roughness_tracks",
 ];
 
 /// Path of the Monte Carlo summary next to a sweep file: `X.csv` -> `X.summary.csv`.
@@ -99,4 +103,27 @@ pub fn summary(t: &SweepTable) -> String {
         );
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Realizations of two lanes (or two decks) are two Monte Carlo cells, not one: every
+    /// input but realization and seed tells cells apart.
+    #[test]
+    fn cells_differ_by_lane_and_deck() {
+        let text = "case,vehicle,span,realization,seed,lane_offset_m,torsional_rigidity_nm2,daf,daf_deflection\n\
+                    0,sa6-3d,1,0,11,0,2e9,1.1,1.0\n\
+                    1,sa6-3d,1,1,12,0,2e9,1.3,1.0\n\
+                    2,sa6-3d,1,0,11,1.75,2e9,1.2,1.0\n\
+                    3,sa6-3d,1,1,12,1.75,2e9,1.4,1.0\n\
+                    4,sa6-3d,1,0,11,1.75,3e9,1.5,1.0\n";
+        let out = summary(&SweepTable::parse(text));
+        let lines: Vec<&str> = out.lines().collect();
+        assert_eq!(lines.len(), 1 + 3, "{out}");
+        // Cells in grid order, each with the mean of its own realizations: (1.1 + 1.3) / 2.
+        assert!(lines[1].starts_with("sa6-3d,1,0,2e9,2,1.2"), "{out}");
+        assert!(lines[3].starts_with("sa6-3d,1,1.75,3e9,1,1.5"), "{out}");
+    }
 }
