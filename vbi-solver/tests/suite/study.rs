@@ -565,11 +565,12 @@ fn sweeps_over_the_bridge_model() {
 }
 
 /// A sweep over the deck's torsion and the lane: the 3-D SA5 off the centre line of twisting
-/// spans, over hogs too, so that a group holds more cases than superposition has components
-/// (superposition would put the vehicle on the centre line: those cases must run directly).
-/// Every case equals its scenario run alone, and the rows carry the deck's inputs.
+/// spans with girders, over hogs too. Every case equals its scenario run alone, bit for bit,
+/// twist and edge girders included (cases with torsional results run directly, whatever
+/// their group), and the rows carry the deck's inputs.
 #[test]
 fn sweeps_over_the_lane_and_the_torsion() {
+    use vbi_solver::bridge::deck::DeckGirders;
     let st = Study {
         base: Scenario {
             vehicle: "sa5-3d".into(),
@@ -577,6 +578,10 @@ fn sweeps_over_the_lane_and_the_torsion() {
             span_length_m: 16.0,
             modes: 4,
             dt_s: Some(1.0e-3),
+            deck_girders: Some(DeckGirders {
+                count: 4,
+                spacing_m: 2.5,
+            }),
             ..Scenario::default()
         },
         torsional_rigidity_nm2: vec![2.0e9, 2.0e10],
@@ -591,22 +596,53 @@ fn sweeps_over_the_lane_and_the_torsion() {
     let t = SweepTable::read(&a).unwrap();
     let cases = st.cases().unwrap();
     assert_eq!(cases.len(), 2 * 2 * 4);
-    let (cl, cg, ci) = (
-        t.col("lane_offset_m").unwrap(),
-        t.col("torsional_rigidity_nm2").unwrap(),
-        t.col("polar_inertia_kg_m").unwrap(),
-    );
+    let col = |n: &str| t.col(n).unwrap();
     for c in &cases {
+        let run = c.scenario.run(false).unwrap();
         for r in case_rows(&t, c.index) {
             let s = &c.scenario;
-            assert_eq!(r[cl], s.lane_offset_m.to_string());
-            assert_eq!(r[cg], s.torsional_rigidity_nm2.unwrap().to_string());
-            assert_eq!(r[ci], s.polar_inertia_kg_m.unwrap().to_string());
+            assert_eq!(r[col("lane_offset_m")], s.lane_offset_m.to_string());
+            assert_eq!(
+                r[col("torsional_rigidity_nm2")],
+                s.torsional_rigidity_nm2.unwrap().to_string()
+            );
+            assert_eq!(
+                r[col("polar_inertia_kg_m")],
+                s.polar_inertia_kg_m.unwrap().to_string()
+            );
+            let k: usize = r[col("span")].parse().unwrap();
+            let tr = &run.crossing.torsion[k - 1];
+            let num = |n: &str| r[col(n)].parse::<f64>().unwrap();
+            let what = format!("case {} span {k}", c.index);
+            assert_eq!(
+                num("max_abs_twist_rad"),
+                tr.max_abs_twist_rad.unwrap(),
+                "{what}"
+            );
+            assert_eq!(
+                num("max_static_abs_twist_rad"),
+                tr.max_static_abs_twist_rad.unwrap(),
+                "{what}"
+            );
+            let (l, rt) = (
+                tr.left_edge.as_ref().unwrap(),
+                tr.right_edge.as_ref().unwrap(),
+            );
+            assert_eq!(
+                num("max_left_edge_moment_nm"),
+                l.max_total_moment_nm,
+                "{what}"
+            );
+            assert_eq!(num("left_edge_daf"), l.daf, "{what}");
+            assert_eq!(
+                num("max_right_edge_moment_nm"),
+                rt.max_total_moment_nm,
+                "{what}"
+            );
+            assert_eq!(num("right_edge_daf"), rt.daf, "{what}");
         }
     }
-    // The centred cases' groups of four hogs are superposed; the cases off the centre line
-    // run directly, bit for bit.
-    assert_rows_are_runs(&t, &cases, |c| c.scenario.lane_offset_m == 0.0);
+    assert_rows_are_runs(&t, &cases, |_| false);
     // The lane moves the moments of a twisting deck: case 0 (centred, soft) against case 4
     // (1.75 m off, soft), same hog.
     let m = t.f64s("max_total_moment_nm");
@@ -614,6 +650,44 @@ fn sweeps_over_the_lane_and_the_torsion() {
     // A resume finds every case done.
     let r = sweep(&st, &opts(&a, 1), &resolve).unwrap();
     assert_eq!((r.resumed, r.computed), (cases.len(), 0));
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+/// Wheel tracks with roughness of their own: superposition's components ride one road under
+/// both tracks, so such cases run directly and equal their scenario run alone, bit for bit
+/// (a 3-D vehicle rolls on independent tracks even over a deck that does not twist); a group
+/// of the same road is superposed and agrees to 1e-9.
+#[test]
+fn wheel_tracks_of_their_own_run_directly() {
+    use vbi_solver::bridge::profile::RoughnessTracks;
+    let study = |tracks: RoughnessTracks| Study {
+        base: Scenario {
+            vehicle: "sa5-3d".into(),
+            spans: 1,
+            span_length_m: 16.0,
+            modes: 4,
+            dt_s: Some(1.0e-3),
+            roughness: Some(IsoClass::B),
+            roughness_tracks: tracks,
+            ..Scenario::default()
+        },
+        hog_mm: vec![0.0, 10.0, 20.0, 30.0],
+        realizations: 2,
+        ..Study::default()
+    };
+    let d = dir("tracks");
+    for (tracks, superposed) in [
+        (RoughnessTracks::Independent, false),
+        (RoughnessTracks::Same, true),
+    ] {
+        let st = study(tracks);
+        let a = d.join(format!("{tracks:?}.csv"));
+        sweep(&st, &opts(&a, 2), &resolve).unwrap();
+        let t = SweepTable::read(&a).unwrap();
+        let cases = st.cases().unwrap();
+        assert_eq!(cases.len(), 8);
+        assert_rows_are_runs(&t, &cases, |_| superposed);
+    }
     let _ = std::fs::remove_dir_all(&d);
 }
 

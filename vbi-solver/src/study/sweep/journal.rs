@@ -15,7 +15,8 @@ use std::path::{Path, PathBuf};
 use super::SweepError;
 use super::table::{
     CASE, CASE_ID, COLUMNS, DECK, DT, ERROR, HEADER, RESULTS, SHARING, SPAN, STUDY_CASES, STUDY_ID,
-    StudyMark, TRAFFIC, deck_inputs, header_mismatch, inputs, traffic_inputs,
+    StudyMark, TORSION, TRAFFIC, deck_inputs, has_deck_results, header_mismatch, inputs,
+    traffic_inputs,
 };
 use crate::files::{self, AtomicFile, FileError};
 use crate::study::Case;
@@ -233,6 +234,16 @@ fn check(f: &[&str], case: &Case, sharing: bool) -> Result<usize, String> {
     }
     if !sharing_ok(f, sharing) {
         return Err("a load-sharing column".into());
+    }
+    // Torsional results: only where the case has them, and then numbers (an edge girder's
+    // column may be empty where the deck has no girders, a twist's where it does not twist).
+    let deck = has_deck_results(&case.scenario) && f[ERROR].is_empty();
+    let number = |x: &str| x.parse::<f64>().is_ok_and(|v| !v.is_nan());
+    if !f[TORSION]
+        .iter()
+        .all(|x| x.is_empty() || (deck && number(x)))
+    {
+        return Err("a torsion column".into());
     }
     if f[ERROR].is_empty() {
         let finite = |s: &str| s.parse::<f64>().is_ok_and(f64::is_finite);

@@ -37,6 +37,7 @@ use rayon::prelude::*;
 use crate::crossing::load_sharing::{AxleSet, GroupSharing, LoadSharing, axle_sets};
 use crate::crossing::response::{CrossError, cross_observed};
 use crate::crossing::scenario::Scenario;
+use crate::crossing::torsion::SpanTorsion;
 use crate::files::FileError;
 use crate::study::batch::{BatchError, GroupResult, Mode, cost, plan, run_group};
 use crate::study::{Case, FileDigests, Study, StudyError, case_identity, groups, stable_id};
@@ -331,6 +332,7 @@ fn prefix_key(s: &Scenario) -> Option<String> {
         || s.span_properties.is_some()
         || !s.bridge.is_simple()
         || s.has_traffic()
+        || table::has_deck_results(s)
     {
         return None;
     }
@@ -341,10 +343,13 @@ fn prefix_key(s: &Scenario) -> Option<String> {
 
 /// Whether superposition ([`crate::study::batch`]) would compute `s` as written: its
 /// component crossings put the vehicle on the deck's centre line with one road under both
-/// wheel tracks, so a lane offset or wheel tracks of their own run directly.
+/// wheel tracks, so a lane offset or wheel tracks of their own run directly. So do cases whose rows carry torsional results ([`table::has_deck_results`]), which only
+/// a crossing of their own computes.
 fn superposable(s: &Scenario) -> bool {
     use crate::bridge::profile::RoughnessTracks;
-    s.lane_offset_m == 0.0 && (s.roughness.is_none() || s.roughness_tracks == RoughnessTracks::Same)
+    s.lane_offset_m == 0.0
+        && (s.roughness.is_none() || s.roughness_tracks == RoughnessTracks::Same)
+        && !table::has_deck_results(s)
 }
 
 /// How each case of `cases` (grid order) is computed. Decided on whole groups and the whole
@@ -596,7 +601,8 @@ pub fn sweep_with_progress(
                             let mut text = String::new();
                             for (i, (c, sp)) in cs.iter().zip(&r.spans).enumerate() {
                                 let sharing = r.sharing.get(i).map(Vec::as_slice);
-                                text.push_str(&rows(c, mark, r.dt, sp, sharing));
+                                let torsion = r.torsion.get(i).map_or(&[][..], Vec::as_slice);
+                                text.push_str(&rows(c, mark, r.dt, sp, torsion, sharing));
                             }
                             (text, r.crossings, r.steps)
                         });
@@ -684,6 +690,8 @@ pub fn sweep_with_progress(
 struct ItemResult {
     dt: f64,
     spans: Vec<Vec<crate::crossing::response::SpanResult>>,
+    /// Each case's torsional results where its crossing was its own (empty otherwise).
+    torsion: Vec<Vec<SpanTorsion>>,
     sharing: Vec<Vec<GroupSharing>>,
     crossings: usize,
     steps: u64,
@@ -700,6 +708,7 @@ fn run_sharing(
     let mut out = ItemResult {
         dt: 0.0,
         spans: Vec::with_capacity(cs.len()),
+        torsion: Vec::with_capacity(cs.len()),
         sharing: Vec::with_capacity(cs.len()),
         crossings: 0,
         steps: 0,
@@ -717,6 +726,7 @@ fn run_sharing(
         out.crossings += 1;
         out.steps += r.steps as u64;
         out.spans.push(r.span_results);
+        out.torsion.push(r.torsion);
         out.sharing.push(obs.result());
     }
     Ok(out)
@@ -731,7 +741,22 @@ fn run_item(
 ) -> Result<ItemResult, BatchError> {
     let s0 = &cs[0].scenario;
     let sc: Vec<_> = cs.iter().map(|c| c.scenario.clone()).collect();
-    let GroupResult { dt, case_results } = if n_max > 0 {
+    let mut torsion = Vec::new();
+    let GroupResult { dt, case_results } = if n_max == 0 && mode == Mode::Direct {
+        // One crossing per case, as `run_group` runs them, keeping the torsional results.
+        let mut dt = 0.0;
+        let mut spans = Vec::with_capacity(cs.len());
+        for c in cs {
+            let r = crate::study::batch::direct(&c.scenario, v)?;
+            dt = r.dt;
+            spans.push(r.span_results);
+            torsion.push(r.torsion);
+        }
+        GroupResult {
+            dt,
+            case_results: spans,
+        }
+    } else if n_max > 0 {
         let g = crate::study::batch::prefix_viaducts(s0, v, n_max)?;
         GroupResult {
             dt: g.dt,
@@ -763,6 +788,7 @@ fn run_item(
     Ok(ItemResult {
         dt,
         spans: case_results,
+        torsion,
         sharing: Vec::new(),
         crossings: n,
         steps,

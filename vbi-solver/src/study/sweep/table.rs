@@ -10,10 +10,11 @@ use crate::bridge::profile::RoughnessTracks;
 use crate::crossing::load_sharing::GroupSharing;
 use crate::crossing::response::SpanResult;
 use crate::crossing::scenario::BridgeModel;
+use crate::crossing::torsion::SpanTorsion;
 use crate::study::Case;
 
 /// Columns of a sweep file.
-pub const HEADER: &str = "case,case_id,bridge_id,vehicle,static_loads,bridge,bridge_file,spans,span_length_m,mass_per_length_kg_m,flexural_rigidity_nm2,modes,damping_ratio,speed_kmh,hog_mm,hog_csv,roughness,roughness_joints,realization,seed,profile_csv,approach_m,departure_m,dt_s,static_method,span,daf,daf_deflection,max_total_moment_nm,max_static_moment_nm,max_total_deflection_m,max_static_deflection_m,max_abs_acceleration_ms2,error,study_id,study_cases,platoon,gap_m,lane_offset_m,torsional_rigidity_nm2,polar_inertia_kg_m,roughness_tracks,lsc_max,peak_dlsc_max,load_sharing";
+pub const HEADER: &str = "case,case_id,bridge_id,vehicle,static_loads,bridge,bridge_file,spans,span_length_m,mass_per_length_kg_m,flexural_rigidity_nm2,modes,damping_ratio,speed_kmh,hog_mm,hog_csv,roughness,roughness_joints,realization,seed,profile_csv,approach_m,departure_m,dt_s,static_method,span,daf,daf_deflection,max_total_moment_nm,max_static_moment_nm,max_total_deflection_m,max_static_deflection_m,max_abs_acceleration_ms2,error,study_id,study_cases,platoon,gap_m,lane_offset_m,torsional_rigidity_nm2,polar_inertia_kg_m,roughness_tracks,max_abs_twist_rad,max_static_abs_twist_rad,max_left_edge_moment_nm,left_edge_daf,max_right_edge_moment_nm,right_edge_daf,lsc_max,peak_dlsc_max,load_sharing";
 
 /// The header before the bridge columns (`bridge_id`, `bridge`, `bridge_file`) and per-span
 /// properties: recognized only to say why such a file is refused.
@@ -35,9 +36,10 @@ pub(super) fn header_mismatch(head: &str) -> String {
          what bridge they are. Run the study again into a new file"
             .into()
     } else if head.trim_end() == HEADER_BEFORE_DECK {
-        "is a sweep file of an older vbi, without the deck and load-sharing columns \
-         (lane_offset_m, torsional_rigidity_nm2, polar_inertia_kg_m, roughness_tracks, lsc_max, \
-         peak_dlsc_max, load_sharing). Run the study again into a new file"
+        "is a sweep file of an older vbi, without the deck, torsion and load-sharing columns \
+         (lane_offset_m, torsional_rigidity_nm2, polar_inertia_kg_m, roughness_tracks, \
+         max_abs_twist_rad, ..., lsc_max, peak_dlsc_max, load_sharing). Run the study again \
+         into a new file"
             .into()
     } else if head.trim_end() == HEADER_BEFORE_TRAFFIC {
         "is a sweep file of an older vbi, without the traffic columns (platoon, gap_m). Run \
@@ -49,7 +51,7 @@ pub(super) fn header_mismatch(head: &str) -> String {
 }
 
 /// Number of columns of [`HEADER`].
-pub const COLUMNS: usize = 45;
+pub const COLUMNS: usize = 51;
 /// Column of the case index.
 pub(super) const CASE: usize = 0;
 /// Column of the case identity.
@@ -74,9 +76,43 @@ pub(super) const TRAFFIC: std::ops::Range<usize> = 36..38;
 /// The deck columns, after the traffic's: lane offset, torsion data (empty where the spans
 /// do not twist) and how the wheel tracks' roughness relates (empty on a smooth road).
 pub(super) const DECK: std::ops::Range<usize> = 38..42;
+/// The torsional result columns of the span: its largest midspan twist and static twist, and
+/// its edge girders' largest moments and DAF (empty where the scenario has no torsion data
+/// or girders, [`has_deck_results`]).
+pub(super) const TORSION: std::ops::Range<usize> = 42..48;
 /// The load-sharing result columns, last (empty unless the study asks for them, and for a
 /// vehicle without axle groups).
-pub(super) const SHARING: std::ops::Range<usize> = 42..45;
+pub(super) const SHARING: std::ops::Range<usize> = 48..51;
+
+/// Whether a case's rows carry the torsional results: simple spans with torsion data or the
+/// deck's girders (such cases run directly, the one way that computes them).
+pub fn has_deck_results(s: &crate::crossing::scenario::Scenario) -> bool {
+    s.bridge.is_simple() && (s.torsional_rigidity_nm2.is_some() || s.deck_girders.is_some())
+}
+
+/// The torsional result columns ([`TORSION`]) of one span (`None`: empty).
+pub(super) fn torsion_columns(t: Option<&SpanTorsion>) -> [String; 6] {
+    let opt = |v: Option<f64>| v.map_or(String::new(), |x| x.to_string());
+    match t {
+        None => Default::default(),
+        Some(t) => {
+            let edge = |e: &Option<crate::crossing::torsion::EdgeMoment>| {
+                e.as_ref().map_or([String::new(), String::new()], |e| {
+                    [e.max_total_moment_nm.to_string(), e.daf.to_string()]
+                })
+            };
+            let ([ml, dl], [mr, dr]) = (edge(&t.left_edge), edge(&t.right_edge));
+            [
+                opt(t.max_abs_twist_rad),
+                opt(t.max_static_abs_twist_rad),
+                ml,
+                dl,
+                mr,
+                dr,
+            ]
+        }
+    }
+}
 
 /// The study a row belongs to: its identity (a hash of every case identity in grid order) and
 /// its number of cases, so that `merge` can tell shards of one study and name missing cases.
@@ -216,20 +252,25 @@ pub(super) fn sharing_columns(sharing: Option<&[GroupSharing]>) -> [String; 3] {
     }
 }
 
-/// Format one case's rows, with the load sharing of its vehicle's groups when measured.
+/// Format one case's rows: its spans' results, their torsional results (where the case
+/// [`has_deck_results`]; `torsion` per span) and the load sharing of its vehicle's groups
+/// when measured.
 pub fn rows(
     case: &Case,
     study: &StudyMark,
     dt: f64,
     spans: &[SpanResult],
+    torsion: &[SpanTorsion],
     sharing: Option<&[GroupSharing]>,
 ) -> String {
     let mut out = String::new();
     let sharing = sharing_columns(sharing).join(",");
+    let deck = has_deck_results(&case.scenario);
     for r in spans {
+        let t = torsion.iter().find(|t| t.index == r.index).filter(|_| deck);
         let _ = writeln!(
             out,
-            "{},{},{},{},{},{},{},{},,{},{},{},{},{sharing}",
+            "{},{},{},{},{},{},{},{},,{},{},{},{},{},{sharing}",
             inputs(case, r.index, Some(dt)).join(","),
             r.daf,
             r.daf_deflection,
@@ -242,6 +283,7 @@ pub fn rows(
             study.cases,
             traffic_inputs(case).join(","),
             deck_inputs(case).join(","),
+            torsion_columns(t).join(","),
         );
     }
     out
@@ -261,7 +303,7 @@ pub fn failed_rows(case: &Case, study: &StudyMark, reason: &str) -> String {
             study.cases,
             traffic_inputs(case).join(","),
             deck_inputs(case).join(","),
-            ",".repeat(SHARING.len()),
+            ",".repeat(TORSION.len() + SHARING.len()),
         );
     }
     out
@@ -410,7 +452,9 @@ mod tests {
     #[test]
     fn older_files_are_refused_by_name() {
         assert!(header_mismatch(HEADER_BEFORE_BRIDGES).contains("older vbi"));
-        assert!(header_mismatch(HEADER_BEFORE_DECK).contains("deck and load-sharing columns"));
+        assert!(
+            header_mismatch(HEADER_BEFORE_DECK).contains("deck, torsion and load-sharing columns")
+        );
         assert!(header_mismatch("x,y").contains("header differs"));
     }
 
@@ -436,6 +480,17 @@ mod tests {
                 "torsional_rigidity_nm2",
                 "polar_inertia_kg_m",
                 "roughness_tracks"
+            ]
+        );
+        assert_eq!(
+            &h[TORSION],
+            [
+                "max_abs_twist_rad",
+                "max_static_abs_twist_rad",
+                "max_left_edge_moment_nm",
+                "left_edge_daf",
+                "max_right_edge_moment_nm",
+                "right_edge_daf"
             ]
         );
         assert_eq!(&h[SHARING], ["lsc_max", "peak_dlsc_max", "load_sharing"]);
