@@ -851,3 +851,72 @@ fn sweeps_measure_the_load_sharing() {
     );
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// The journal's strictness holds over the new axes: a file of another lane grid is refused
+/// (its rows are of cases this study does not define) unless told to drop them, and then only
+/// the missing lane runs; shards over the bridge and lane axes merge to the single sweep's
+/// file byte for byte.
+#[test]
+fn deck_axes_resume_refuse_and_shard() {
+    let base = Study {
+        base: Scenario {
+            vehicle: "sa5-3d".into(),
+            spans: 1,
+            span_length_m: 16.0,
+            modes: 4,
+            dt_s: Some(1.0e-3),
+            torsional_rigidity_nm2: Some(2.0e9),
+            polar_inertia_kg_m: Some(1.5e5),
+            ..Scenario::default()
+        },
+        lane_offset_m: vec![0.0, 1.0],
+        speed_kmh: vec![80.0, 100.0],
+        ..Study::default()
+    };
+    let d = dir("deck-journal");
+    let a = d.join("a.csv");
+    sweep(&base, &opts(&a, 2), &resolve).unwrap();
+    let other = Study {
+        lane_offset_m: vec![0.0, 2.0],
+        ..base.clone()
+    };
+    let e = sweep(&other, &opts(&a, 1), &resolve).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            vbi_solver::study::sweep::SweepError::Stale { rows: 2, .. }
+        ),
+        "{e}"
+    );
+    let r = sweep(
+        &other,
+        &SweepOptions {
+            discard_stale: true,
+            ..opts(&a, 1)
+        },
+        &resolve,
+    )
+    .unwrap();
+    assert_eq!((r.resumed, r.computed, r.discarded_rows), (2, 2, 2));
+    // Shards of the other grid, merged, are its single sweep.
+    let single = read(&a);
+    let parts: Vec<PathBuf> = (1..=2)
+        .map(|k| {
+            let p = d.join(format!("part{k}.csv"));
+            sweep(
+                &other,
+                &SweepOptions {
+                    shard: Some(Shard { k, n: 2 }),
+                    ..opts(&p, 1)
+                },
+                &resolve,
+            )
+            .unwrap();
+            p
+        })
+        .collect();
+    let m = d.join("merged.csv");
+    merge(&parts, &m).unwrap();
+    assert_eq!(read(&m), single);
+    let _ = std::fs::remove_dir_all(&d);
+}

@@ -258,8 +258,9 @@ fn check(f: &[&str], case: &Case, sharing: bool) -> Result<usize, String> {
 }
 
 /// Read what `text` (the file at `path`) holds for the cases `want` (identity -> case) of the
-/// study `mark` (which measures load sharing if `sharing`). A last line without its newline is the tail of an interrupted write and is
-/// dropped; every whole row is validated against its case before it is trusted.
+/// study `mark` (which measures load sharing if `sharing`). A last line without its newline
+/// is the tail of an interrupted write and is dropped; every whole row is validated against
+/// its case before it is trusted.
 pub(super) fn resume(
     path: &Path,
     text: &str,

@@ -343,8 +343,9 @@ fn prefix_key(s: &Scenario) -> Option<String> {
 
 /// Whether superposition ([`crate::study::batch`]) would compute `s` as written: its
 /// component crossings put the vehicle on the deck's centre line with one road under both
-/// wheel tracks, so a lane offset or wheel tracks of their own run directly. So do cases whose rows carry torsional results ([`table::has_deck_results`]), which only
-/// a crossing of their own computes.
+/// wheel tracks, so a lane offset or wheel tracks of their own run directly. So do cases
+/// whose rows carry torsional results ([`table::has_deck_results`]), which only a crossing of
+/// their own computes.
 fn superposable(s: &Scenario) -> bool {
     use crate::bridge::profile::RoughnessTracks;
     s.lane_offset_m == 0.0
