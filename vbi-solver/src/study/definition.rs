@@ -365,8 +365,19 @@ impl Study {
         if self.realizations == 0 {
             return Err(field("realizations", "must be at least 1"));
         }
-        self.platoon_axes()?;
+        let platoons = self.platoon_axes()?;
         self.torsion_axes()?;
+        let several = self.base.traffic.as_ref().is_some_and(|t| t.len() > 1)
+            || platoons
+                .iter()
+                .any(|p| p.or(self.base.platoon).is_some_and(|p| p.vehicles > 1));
+        if self.load_sharing && several {
+            return Err(field(
+                "load_sharing",
+                "measures one vehicle's axle groups; the grid runs several (`traffic` or a \
+                 platoon): drop the platoon or the measure",
+            ));
+        }
         let num = |v: &f64| Sig(*v).to_string();
         let checks: [(&'static str, Option<String>); 14] = [
             ("bridge", repeated(&self.bridge, |b| format!("{b:?}"))),

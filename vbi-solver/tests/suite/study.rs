@@ -748,6 +748,14 @@ fn bad_deck_axes_are_refused_by_name() {
         ..base.clone()
     });
     assert!(e.starts_with("study field `lane_offset_m`"), "{e}");
+    // The load sharing is one vehicle's.
+    let e = err(Study {
+        platoon: vec![1, 2],
+        gap_m: vec![10.0],
+        load_sharing: true,
+        ..base.clone()
+    });
+    assert!(e.starts_with("study field `load_sharing`"), "{e}");
     // Torsion is for simple spans: a continuous girder's case names the field.
     let e = err(Study {
         bridge: vec![BridgeModel::Simple, BridgeModel::Continuous],
