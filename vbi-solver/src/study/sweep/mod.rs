@@ -34,7 +34,10 @@ use kane_core::StaticLoads;
 use kane_core::numeric::LinearVehicle;
 use rayon::prelude::*;
 
+use crate::crossing::load_sharing::{AxleSet, GroupSharing, LoadSharing, axle_sets};
+use crate::crossing::response::{CrossError, cross_observed};
 use crate::crossing::scenario::Scenario;
+use crate::crossing::torsion::SpanTorsion;
 use crate::files::FileError;
 use crate::study::batch::{BatchError, GroupResult, Mode, cost, plan, run_group};
 use crate::study::{Case, FileDigests, Study, StudyError, case_identity, groups, stable_id};
@@ -329,6 +332,7 @@ fn prefix_key(s: &Scenario) -> Option<String> {
         || s.span_properties.is_some()
         || !s.bridge.is_simple()
         || s.has_traffic()
+        || table::has_deck_results(s)
     {
         return None;
     }
@@ -337,10 +341,27 @@ fn prefix_key(s: &Scenario) -> Option<String> {
     Some(k.to_ron())
 }
 
+/// Whether superposition ([`crate::study::batch`]) would compute `s` as written: its
+/// component crossings put the vehicle on the deck's centre line with one road under both
+/// wheel tracks, so a lane offset or wheel tracks of their own run directly. So do cases
+/// whose rows carry torsional results ([`table::has_deck_results`]), which only a crossing of
+/// their own computes.
+fn superposable(s: &Scenario) -> bool {
+    use crate::bridge::profile::RoughnessTracks;
+    s.lane_offset_m == 0.0
+        && (s.roughness.is_none() || s.roughness_tracks == RoughnessTracks::Same)
+        && !table::has_deck_results(s)
+}
+
 /// How each case of `cases` (grid order) is computed. Decided on whole groups and the whole
-/// study, so that shards and resumed runs compute each case the same way.
-fn methods(cases: &[Case]) -> Vec<Method> {
+/// study, so that shards and resumed runs compute each case the same way. A study that
+/// measures load sharing runs every case directly: its coefficients come from the tyre
+/// forces of every step of the case's own crossing.
+fn methods(cases: &[Case], load_sharing: bool) -> Vec<Method> {
     let mut out = vec![Method::Direct; cases.len()];
+    if load_sharing {
+        return out;
+    }
     // Viaducts of 1..=n_max equal spans that differ only in the number of spans run as one
     // long crossing with branches ([`crate::study::batch::prefix_viaducts`]).
     let mut prefix: BTreeMap<String, (usize, HashSet<usize>)> = BTreeMap::new();
@@ -350,7 +371,7 @@ fn methods(cases: &[Case]) -> Vec<Method> {
             .iter()
             .map(|c| c.scenario.clone())
             .collect();
-        if plan(&full) == Mode::Direct {
+        if plan(&full) == Mode::Direct || !full.iter().all(superposable) {
             for c in &cases[r] {
                 direct.push(c.index);
                 if let Some(k) = prefix_key(&c.scenario) {
@@ -424,7 +445,7 @@ pub fn sweep_with_progress(
         c.scenario.static_loads = Some(loads);
     }
     // Identities: what ran (static loads resolved) and how.
-    let how = methods(&cases);
+    let how = methods(&cases, study.load_sharing);
     let mut digests = FileDigests::default();
     for (c, m) in cases.iter_mut().zip(&how) {
         // A stock's bridge id is part of the identity: two bridges of one stock may be alike.
@@ -432,8 +453,14 @@ pub fn sweep_with_progress(
             .bridge_id
             .as_ref()
             .map_or(String::new(), |b| format!(" bridge {b}"));
+        // Measuring the load sharing watches every step (no span retires early).
+        let sharing = if study.load_sharing {
+            " load_sharing"
+        } else {
+            ""
+        };
         c.id = stable_id(&format!(
-            "{} {m:?}{bridge}",
+            "{} {m:?}{bridge}{sharing}",
             case_identity(&c.scenario, &mut digests)?
         ));
     }
@@ -461,7 +488,7 @@ pub fn sweep_with_progress(
     let ncases = want.len();
 
     let (mut journal, text) = Journal::open(&opts.out)?;
-    let state = resume(&opts.out, &text, &want, &mark)?;
+    let state = resume(&opts.out, &text, &want, &mark, study.load_sharing)?;
     if state.foreign > 0 && !opts.discard_stale {
         return Err(SweepError::Stale {
             path: opts.out.display().to_string(),
@@ -523,6 +550,20 @@ pub fn sweep_with_progress(
             e.insert(v);
         }
     }
+    // The axle groups of each vehicle whose load sharing the study measures.
+    let mut sets: HashMap<String, Vec<AxleSet>> = HashMap::new();
+    if study.load_sharing {
+        for (_, cs, _) in &work {
+            let name = &cs[0].scenario.vehicle;
+            if !sets.contains_key(name) {
+                let d = crate::vehicle::description(name).map_err(|e| SweepError::Vehicle {
+                    name: name.clone(),
+                    source: Box::new(e),
+                })?;
+                sets.insert(name.clone(), axle_sets(&d));
+            }
+        }
+    }
     let todo: usize = work.iter().map(|w| w.1.len()).sum();
     progress.start(todo as u64);
     let pool = {
@@ -541,6 +582,7 @@ pub fn sweep_with_progress(
     std::thread::scope(|scope| {
         let work = &work;
         let vehicles = &vehicles;
+        let sets = &sets;
         let (stop, mark) = (&stop, &mark);
         scope.spawn(move || {
             pool.install(|| {
@@ -550,11 +592,18 @@ pub fn sweep_with_progress(
                         if stop.load(Ordering::Relaxed) {
                             return;
                         }
-                        let result = run_item(*mode, cs, *n_max, &vehicles[&key(&cs[0].scenario)]);
+                        let s0 = &cs[0].scenario;
+                        let v = &vehicles[&key(s0)];
+                        let result = match sets.get(&s0.vehicle) {
+                            Some(sets) => run_sharing(cs, v, sets),
+                            None => run_item(*mode, cs, *n_max, v),
+                        };
                         let msg = result.map(|r| {
                             let mut text = String::new();
-                            for (c, sp) in cs.iter().zip(&r.spans) {
-                                text.push_str(&rows(c, mark, r.dt, sp));
+                            for (i, (c, sp)) in cs.iter().zip(&r.spans).enumerate() {
+                                let sharing = r.sharing.get(i).map(Vec::as_slice);
+                                let torsion = r.torsion.get(i).map_or(&[][..], Vec::as_slice);
+                                text.push_str(&rows(c, mark, r.dt, sp, torsion, sharing));
                             }
                             (text, r.crossings, r.steps)
                         });
@@ -637,13 +686,51 @@ pub fn sweep_with_progress(
     Ok(report)
 }
 
-/// What one work item gives: its time step, each case's span results, the crossings it took
-/// and the time steps integrated.
+/// What one work item gives: its time step, each case's span results (and load sharing,
+/// when measured), the crossings it took and the time steps integrated.
 struct ItemResult {
     dt: f64,
     spans: Vec<Vec<crate::crossing::response::SpanResult>>,
+    /// Each case's torsional results where its crossing was its own (empty otherwise).
+    torsion: Vec<Vec<SpanTorsion>>,
+    sharing: Vec<Vec<GroupSharing>>,
     crossings: usize,
     steps: u64,
+}
+
+/// Compute the cases `cs` (one vehicle) one crossing each, watched by a [`LoadSharing`] of
+/// the vehicle's groups `sets`: the crossing `vbi run --load-sharing` makes at the case's
+/// step (its own `dt_s`, else the default rule).
+fn run_sharing(
+    cs: &[&Case],
+    v: &LinearVehicle,
+    sets: &[AxleSet],
+) -> Result<ItemResult, BatchError> {
+    let mut out = ItemResult {
+        dt: 0.0,
+        spans: Vec::with_capacity(cs.len()),
+        torsion: Vec::with_capacity(cs.len()),
+        sharing: Vec::with_capacity(cs.len()),
+        crossings: 0,
+        steps: 0,
+    };
+    for c in cs {
+        let sys = c.scenario.couple(v.clone())?;
+        let mut obs = LoadSharing::new(sets.to_vec());
+        let r =
+            cross_observed(&sys, &c.scenario.options(false), &mut obs).map_err(|e| match e {
+                CrossError::Integration(e) => BatchError::Integration(e),
+                // The load-sharing observer keeps sums in memory and never fails.
+                CrossError::History(e) => unreachable!("load sharing: {e}"),
+            })?;
+        out.dt = r.dt;
+        out.crossings += 1;
+        out.steps += r.steps as u64;
+        out.spans.push(r.span_results);
+        out.torsion.push(r.torsion);
+        out.sharing.push(obs.result());
+    }
+    Ok(out)
 }
 
 /// Compute one work item.
@@ -655,7 +742,22 @@ fn run_item(
 ) -> Result<ItemResult, BatchError> {
     let s0 = &cs[0].scenario;
     let sc: Vec<_> = cs.iter().map(|c| c.scenario.clone()).collect();
-    let GroupResult { dt, case_results } = if n_max > 0 {
+    let mut torsion = Vec::new();
+    let GroupResult { dt, case_results } = if n_max == 0 && mode == Mode::Direct {
+        // One crossing per case, as `run_group` runs them, keeping the torsional results.
+        let mut dt = 0.0;
+        let mut spans = Vec::with_capacity(cs.len());
+        for c in cs {
+            let r = crate::study::batch::direct(&c.scenario, v)?;
+            dt = r.dt;
+            spans.push(r.span_results);
+            torsion.push(r.torsion);
+        }
+        GroupResult {
+            dt,
+            case_results: spans,
+        }
+    } else if n_max > 0 {
         let g = crate::study::batch::prefix_viaducts(s0, v, n_max)?;
         GroupResult {
             dt: g.dt,
@@ -687,6 +789,8 @@ fn run_item(
     Ok(ItemResult {
         dt,
         spans: case_results,
+        torsion,
+        sharing: Vec::new(),
         crossings: n,
         steps,
     })
