@@ -776,8 +776,17 @@ fn run_and_print(args: &RunArgs) -> Result<(), CliError> {
              VAF {vaf:.4} (the largest span DAF / the single-span DAF)"
         )?;
         // With several vehicles, the axle is named with its vehicle's place (v2.steer).
-        writeln!(out, "tyre  axle          F_min_kN  F_max_kN  lift-off")?;
+        // Separating tyres leave the road as a real tyre does: their last column is the time
+        // each spent in the air, not the glued model's lift-off flag.
+        let separating = main.tyres.iter().any(|t| t.time_in_air_s.is_some());
+        let last = if separating { "in_air_s" } else { "lift-off" };
+        writeln!(out, "tyre  axle          F_min_kN  F_max_kN  {last}")?;
         for (i, t) in main.tyres.iter().enumerate() {
+            let flag = match t.time_in_air_s {
+                Some(air) => format!("{air:.4}"),
+                None if t.lift_off => "yes".into(),
+                None => "no".into(),
+            };
             writeln!(
                 out,
                 "{:>4}  {:<12}  {:>8.1}  {:>8.1}  {}",
@@ -788,7 +797,7 @@ fn run_and_print(args: &RunArgs) -> Result<(), CliError> {
                 },
                 t.min_force_n / 1e3,
                 t.max_force_n / 1e3,
-                if t.lift_off { "yes" } else { "no" }
+                flag
             )?;
         }
         if !main.torsion.is_empty() {

@@ -209,3 +209,41 @@ fn platoon_options_that_cannot_run_are_refused_naming_them() {
         assert!(err.contains(want), "{args:?}: {err}");
     }
 }
+
+#[test]
+fn separating_tyres_print_their_time_in_the_air_as_the_json_gives_it() {
+    // The rigid truck whose glued tyres go into tension on class H at 120 km/h, free to
+    // leave the road: the tyre table's last column is each tyre's time in the air (s, four
+    // decimals), the JSON's `time_in_air_s`, not the glued model's lift-off flag.
+    let dir = super::support::tmpdir("text-contact");
+    let file = dir.join("c.ron");
+    std::fs::write(
+        &file,
+        "(vehicle: \"rigid-2\", spans: 2, speed_kmh: 120.0, roughness: Some(H), \
+          contact: Separating)",
+    )
+    .unwrap();
+    let f = file.to_str().unwrap();
+    let text = vbi(&["run", "--scenario", f]);
+    let json: serde_json::Value =
+        serde_json::from_str(&vbi(&["run", "--scenario", f, "--json"])).expect("the run's JSON");
+    std::fs::remove_dir_all(&dir).unwrap();
+    assert!(text.contains("F_min_kN  F_max_kN  in_air_s"), "{text}");
+    let rows: Vec<&str> = text
+        .lines()
+        .skip_while(|l| !l.starts_with("tyre  axle"))
+        .skip(1)
+        .take_while(|l| l.trim_start().starts_with(|c: char| c.is_ascii_digit()))
+        .collect();
+    let tyres = json["tyres"].as_array().unwrap();
+    assert_eq!(rows.len(), tyres.len(), "{text}");
+    let mut flew = false;
+    for (row, t) in rows.iter().zip(tyres) {
+        let air: f64 = row.split_whitespace().last().unwrap().parse().unwrap();
+        let want = t["time_in_air_s"].as_f64().unwrap();
+        // Printed to 1e-4 s: half of that is the rounding.
+        assert!((air - want).abs() <= 0.5e-4 + 1e-12, "{row} vs {want}");
+        flew |= want > 0.0;
+    }
+    assert!(flew, "a tyre leaves the road: {text}");
+}
