@@ -7,6 +7,7 @@
 pub mod block;
 pub mod deck;
 pub mod girder;
+pub mod girder_cache;
 pub mod modal_file;
 pub mod modes;
 pub mod profile;

@@ -17,7 +17,8 @@ use kane_core::digits::Sig;
 
 use crate::bridge::block::{BlockShape, ModalBlock, SampledModes};
 use crate::bridge::deck::DeckGirders;
-use crate::bridge::girder::{Girder, GirderError, GirderStatics};
+use crate::bridge::girder::{GirderError, GirderStatics};
+use crate::bridge::girder_cache::girder_model;
 use crate::bridge::span::{Span, SpanError, Torsion};
 
 /// Why a viaduct description is unusable.
@@ -170,9 +171,10 @@ impl Viaduct {
         departure_m: f64,
     ) -> Result<Viaduct, ViaductError> {
         let supports = check(spans, approach_m, departure_m)?;
-        let girder = Girder::new(spans, elements);
         let count: usize = spans.iter().map(|s| s.modes).sum();
-        let modes = girder.modes(count)?;
+        // Built once per girder and thread: a study crosses each bridge many times.
+        let model = girder_model(spans, elements, count)?;
+        let modes = &model.modes;
         let zeta = modes
             .omega
             .iter()
@@ -187,20 +189,19 @@ impl Viaduct {
                 z.clamp(0.0, 0.999_999)
             })
             .collect();
-        let statics = girder.statics()?;
         let length = *supports.last().unwrap();
         Ok(Viaduct {
             spans: spans.to_vec(),
             blocks: vec![ModalBlock {
                 start: 0.0,
                 length,
-                omega: modes.omega,
+                omega: modes.omega.clone(),
                 zeta,
                 spans: 0..spans.len(),
-                shape: BlockShape::Sampled(modes.shapes),
+                shape: BlockShape::Sampled(modes.shapes.clone()),
             }],
             supports,
-            statics: Statics::Girder(Arc::new(statics)),
+            statics: Statics::Girder(model.statics.clone()),
             approach_m,
             departure_m,
             deck_girders: None,

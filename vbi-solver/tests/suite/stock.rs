@@ -125,6 +125,54 @@ fn a_stock_gives_the_rows_of_separate_sweeps() {
     );
 }
 
+/// The girder models a stock run keeps (`bridge::girder_cache`) change no number: the same stock
+/// swept with every model built afresh and with the models kept gives byte-identical files, and
+/// the kept run did reuse them. The counts are process-wide and other tests may add to them
+/// beside this one, so they are bounded from below only: with the cache off each of the 8
+/// crossings of the two continuous girders builds its model; with it on, on one thread, each
+/// girder's 4 crossings build it at most once, so at least 3 of them reuse it.
+#[test]
+fn kept_girder_models_give_the_same_stock_file() {
+    use vbi_solver::bridge::girder_cache::{counts, set_enabled};
+    let d = tempfile::tempdir().unwrap();
+    let stock = d.path().join("stock.csv");
+    std::fs::write(
+        &stock,
+        format!(
+            "{STOCK_HEADER}\n\
+             B,2,12;16,15000;18000,4e10;5.5e10,0.02;0.03,continuous\n\
+             A,1,16,19929,6.6e10,0.02,simple\n\
+             D,3,14;18;14,17000,5e10,0.025,continuous\n"
+        ),
+    )
+    .unwrap();
+    let st = axes(Study {
+        base: base(),
+        bridges: Some(stock),
+        ..Study::default()
+    });
+    let sweep_to = |name: &str, threads: usize| {
+        let out = d.path().join(name);
+        let opts = SweepOptions {
+            out: out.clone(),
+            threads: Some(threads),
+            ..SweepOptions::default()
+        };
+        assert!(sweep(&st, &opts, &resolve_vehicle).unwrap().complete);
+        std::fs::read(out).unwrap()
+    };
+    set_enabled(false);
+    let (built0, _) = counts();
+    let fresh = sweep_to("fresh.csv", 2);
+    let (built1, reused1) = counts();
+    set_enabled(true);
+    let kept = sweep_to("kept.csv", 1);
+    let (_, reused2) = counts();
+    assert!(built1 - built0 >= 8, "built {}", built1 - built0);
+    assert!(reused2 - reused1 >= 6, "reused {}", reused2 - reused1);
+    assert!(fresh == kept, "the files differ");
+}
+
 /// A stock with an axis it replaces is refused by name; a bad stock file is refused with its
 /// line and column when the study is built.
 #[test]

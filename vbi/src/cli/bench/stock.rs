@@ -6,12 +6,19 @@
 //! a 10,000-bridge stock, on 1 to 512 cores. The projection is linear in the number of
 //! crossings: the crossings of a study are independent, so shards on N cores take 1/N of the
 //! time of one core.
+//!
+//! Each crossing's coupled system is built twice, in the same run: first with its girder's
+//! model built afresh (what every crossing paid before the sweep kept them), then with the
+//! model kept from that build ([`vbi_solver::bridge::girder_cache`]), as every crossing of a
+//! bridge but its first finds it in a sweep. The two give both projections, with the model
+//! counted once per bridge in the second.
 
 use std::io::Write;
 use std::path::PathBuf;
 use std::time::Instant;
 
 use rayon::prelude::*;
+use vbi_solver::bridge::girder_cache;
 use vbi_solver::crossing::response::cross;
 use vbi_solver::crossing::scenario::{BridgeModel, Scenario};
 use vbi_solver::study::stock::generate::{Draws, SPAN_LENGTH_M, SPANS, generate};
@@ -49,7 +56,10 @@ pub(crate) struct StockBench {
 struct Timed {
     spans: usize,
     continuous: bool,
+    /// The coupled system with the girder's model built afresh.
     setup_s: f64,
+    /// The same with the model kept from that build.
+    kept_setup_s: f64,
     integrate_s: f64,
     /// Wall time on its thread.
     wall_s: f64,
@@ -57,8 +67,15 @@ struct Timed {
 }
 
 impl Timed {
+    /// The crossing with its girder's model built afresh.
     fn seconds(&self) -> f64 {
         self.setup_s + self.integrate_s
+    }
+
+    /// The crossing with its girder's model kept, and the model's build shared by the
+    /// `per_bridge` crossings of its bridge.
+    fn kept_seconds(&self, per_bridge: f64) -> f64 {
+        self.kept_setup_s + self.integrate_s + (self.setup_s - self.kept_setup_s) / per_bridge
     }
 }
 
@@ -199,23 +216,29 @@ pub(crate) fn run(b: StockBench, out: &mut impl Write) -> Result<(), CliError> {
                     .expect("a vehicle of the study");
                 s.static_loads = Some(*loads);
                 // The two halves of the sweep's direct crossing (`study::batch::direct`):
-                // the coupled system (bridge modes, road, vehicle), then the integration.
+                // the coupled system (bridge modes, road, vehicle), then the integration;
+                // the system first with the girder's model built afresh, then kept.
                 let w0 = Instant::now();
                 let c0 = thread_cpu_seconds();
-                let sys = s.clone().system_with(v.clone())?;
+                girder_cache::clear_thread();
+                let afresh = s.clone().system_with(v.clone())?;
                 let (w1, c1) = (w0.elapsed().as_secs_f64(), thread_cpu_seconds());
-                let c = cross(&sys, &s.options(false))?;
+                let sys = s.clone().system_with(v.clone())?;
                 let (w2, c2) = (w0.elapsed().as_secs_f64(), thread_cpu_seconds());
-                let (setup_s, integrate_s) = match (c0, c1, c2) {
-                    (Some(a), Some(b), Some(c)) => (b - a, c - b),
-                    _ => (w1, w2 - w1),
+                drop(afresh);
+                let c = cross(&sys, &s.options(false))?;
+                let (w3, c3) = (w0.elapsed().as_secs_f64(), thread_cpu_seconds());
+                let (setup_s, kept_setup_s, integrate_s) = match (c0, c1, c2, c3) {
+                    (Some(a), Some(b), Some(c), Some(d)) => (b - a, c - b, d - c),
+                    _ => (w1, w2 - w1, w3 - w2),
                 };
                 Ok(Timed {
                     spans: s.lengths().len(),
                     continuous: s.bridge == BridgeModel::Continuous,
                     setup_s,
+                    kept_setup_s,
                     integrate_s,
-                    wall_s: w2,
+                    wall_s: w3,
                     steps: c.steps,
                 })
             })
@@ -288,6 +311,11 @@ impl Sample {
         let mut sorted: Vec<f64> = timed.iter().map(Timed::seconds).collect();
         sorted.sort_by(f64::total_cmp);
         let setup: f64 = timed.iter().map(|t| t.setup_s).sum::<f64>() / n;
+        let kept_setup: f64 = timed.iter().map(|t| t.kept_setup_s).sum::<f64>() / n;
+        // Each bridge is crossed by the same grid of vehicles and speeds.
+        let per_bridge = crossings as f64 / bridges as f64;
+        let kept_busy: f64 = timed.iter().map(|t| t.kept_seconds(per_bridge)).sum();
+        let kept_mean = kept_busy / n;
         let plural = if self.threads == 1 { "" } else { "s" };
         writeln!(
             out,
@@ -304,6 +332,7 @@ impl Sample {
              steps per second per core      {:>10.3e}\n  \
              time per crossing              {:>10.2} ms mean (standard error {:.1} %), {:.2} ms median\n    \
              coupled system (modes, road) {:>10.2} ms\n    \
+               of which the girder models {:>10.2} ms\n    \
              integration                  {:>10.2} ms",
             n / busy,
             steps as f64 / busy,
@@ -311,21 +340,34 @@ impl Sample {
             100.0 * sd / n.sqrt() / mean,
             sorted[sorted.len() / 2] * 1e3,
             setup * 1e3,
+            (setup - kept_setup) * 1e3,
             (mean - setup) * 1e3
+        )?;
+        writeln!(
+            out,
+            "with each girder's model kept for the {per_bridge:.0} crossings of its bridge (built \
+             once, as a sweep does):\n  \
+             crossings per second per core  {:>10.2}\n  \
+             time per crossing              {:>10.2} ms mean ({:.2} x the crossing building its own)",
+            n / kept_busy,
+            kept_mean * 1e3,
+            kept_mean / mean,
         )?;
         if self.cpu_clock {
             // Wall time beyond CPU time on a thread is time the core ran something else.
             let wall: f64 = timed.iter().map(|t| t.wall_s).sum();
+            let cpu: f64 = busy + timed.iter().map(|t| t.kept_setup_s).sum::<f64>();
             writeln!(
                 out,
                 "  the crossings' wall time on their threads: {:.2} x their CPU time (above 1: the \
                  cores were shared)",
-                wall / busy
+                wall / cpu
             )?;
         }
         writeln!(
             out,
-            "the whole pool: {:.2} crossings per second (wall, {} thread{plural})\n",
+            "the whole pool: {:.2} crossings per second (wall, {} thread{plural}, each system built \
+             twice)\n",
             n / self.wall_s,
             self.threads,
         )?;
@@ -335,7 +377,7 @@ impl Sample {
         )?;
         writeln!(
             out,
-            "{:>5} | {:>6} {:>8} {:>9} {:>8} | {:>10} {:>8} {:>9} {:>9} {:>8}",
+            "{:>5} | {:>6} {:>8} {:>9} {:>8} | {:>10} {:>8} {:>9} {:>9} {:>9} {:>8}",
             "spans",
             "simple",
             "steps",
@@ -345,6 +387,7 @@ impl Sample {
             "steps",
             "ms",
             "setup ms",
+            "kept ms",
             "µs/step"
         )?;
         let max_spans = timed.iter().map(|t| t.spans).max().unwrap_or(0);
@@ -369,8 +412,10 @@ impl Sample {
                 format!("{:>10}", 0)
             } else {
                 let (st, ms, setup, us) = means(&cont);
+                let kept = cont.iter().map(|t| t.kept_setup_s).sum::<f64>() * 1e3
+                    / cont.len() as f64;
                 format!(
-                    "{:>10} {st:>8.0} {ms:>9.2} {setup:>9.2} {us:>8.3}",
+                    "{:>10} {st:>8.0} {ms:>9.2} {setup:>9.2} {kept:>9.2} {us:>8.3}",
                     cont.len()
                 )
             };
@@ -412,7 +457,7 @@ impl Sample {
              cores: linear in\nthe crossings, which are independent, so shards on N cores take \
              1/N of one core's time):"
         )?;
-        write!(out, "{:<40} {:>10}", "study", "crossings")?;
+        write!(out, "{:<64} {:>10}", "study", "crossings")?;
         for c in CORES {
             write!(
                 out,
@@ -421,7 +466,6 @@ impl Sample {
             )?;
         }
         writeln!(out)?;
-        let per_bridge = crossings as f64 / bridges as f64;
         for (name, count) in [
             (format!("this stock ({bridges} bridges)"), crossings as f64),
             (
@@ -429,11 +473,16 @@ impl Sample {
                 per_bridge * REAL_STOCK as f64,
             ),
         ] {
-            write!(out, "{name:<40} {count:>10.0}")?;
-            for c in CORES {
-                write!(out, " {:>10}", duration(count * mean / c as f64))?;
+            for (how, time) in [
+                ("each crossing builds its model", mean),
+                ("models kept", kept_mean),
+            ] {
+                write!(out, "{:<64} {count:>10.0}", format!("{name}, {how}"))?;
+                for c in CORES {
+                    write!(out, " {:>10}", duration(count * time / c as f64))?;
+                }
+                writeln!(out)?;
             }
-            writeln!(out)?;
         }
         if per_bridge * REAL_STOCK as f64 > MAX_CASES as f64 {
             writeln!(
