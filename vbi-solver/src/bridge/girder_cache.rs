@@ -7,7 +7,8 @@
 //! modes, and its computation is deterministic (faer runs sequentially here), so a model built
 //! once is bit for bit the one any later crossing would build: [`girder_model`] keeps it.
 //!
-//! Bounded by construction: each thread keeps the models of the last [`PER_THREAD`] girders it
+//! Bounded by construction ([`crate::bridge::recent`]; [`crate::bridge::recent::set_enabled`]
+//! turns keeping off): each thread keeps the models of the last [`PER_THREAD`] girders it
 //! used, so memory is at most that many models per thread (a 15-span girder of 10 modes per span
 //! is some 14 MB, mostly the factored stiffness of its static lines), freed with the thread (a
 //! sweep's pool ends with the sweep). A study's grid has the bridge of a stock outermost
@@ -16,11 +17,11 @@
 //! than those few models at once.
 
 use std::cell::RefCell;
-use std::collections::VecDeque;
 use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::atomic::{AtomicU64, Ordering};
 
 use crate::bridge::girder::{Girder, GirderError, GirderModes, GirderStatics};
+use crate::bridge::recent::{Recent, enabled};
 use crate::bridge::span::Span;
 
 /// Girder models each thread keeps: one for the bridge it is on, one more for a crossing of
@@ -54,11 +55,10 @@ fn key(spans: &[Span], elements: usize, count: usize) -> Vec<u64> {
 
 thread_local! {
     /// The models this thread used last, the most recent first.
-    static RECENT: RefCell<VecDeque<(Vec<u64>, Arc<GirderModel>)>> =
-        const { RefCell::new(VecDeque::new()) };
+    static RECENT: RefCell<Recent<GirderModel>> =
+        const { RefCell::new(Recent::new(PER_THREAD, usize::MAX)) };
 }
 
-static ENABLED: AtomicBool = AtomicBool::new(true);
 static BUILT: AtomicU64 = AtomicU64::new(0);
 static REUSED: AtomicU64 = AtomicU64::new(0);
 
@@ -69,17 +69,9 @@ pub fn girder_model(
     elements: usize,
     count: usize,
 ) -> Result<Arc<GirderModel>, GirderError> {
-    let enabled = ENABLED.load(Ordering::Relaxed);
+    let enabled = enabled();
     let k = key(spans, elements, count);
-    if enabled
-        && let Some(m) = RECENT.with_borrow_mut(|r| {
-            let i = r.iter().position(|(x, _)| *x == k)?;
-            let hit = r.remove(i).expect("found");
-            let m = hit.1.clone();
-            r.push_front(hit);
-            Some(m)
-        })
-    {
+    if enabled && let Some(m) = RECENT.with_borrow_mut(|r| r.find(&k)) {
         REUSED.fetch_add(1, Ordering::Relaxed);
         return Ok(m);
     }
@@ -89,23 +81,14 @@ pub fn girder_model(
     let m = Arc::new(GirderModel { modes, statics });
     BUILT.fetch_add(1, Ordering::Relaxed);
     if enabled {
-        RECENT.with_borrow_mut(|r| {
-            r.push_front((k, m.clone()));
-            r.truncate(PER_THREAD);
-        });
+        RECENT.with_borrow_mut(|r| r.keep(k, m.clone(), 1));
     }
     Ok(m)
 }
 
-/// Keep and reuse models (`true`, the default) or build every one afresh (`false`: what the
-/// benchmarks and the tests compare against). Process-wide; results are the same either way.
-pub fn set_enabled(on: bool) {
-    ENABLED.store(on, Ordering::Relaxed);
-}
-
 /// Drop the models the calling thread keeps (its next girder is built afresh).
 pub fn clear_thread() {
-    RECENT.with_borrow_mut(VecDeque::clear);
+    RECENT.with_borrow_mut(Recent::clear);
 }
 
 /// Girder models built and reused since the process started, over all threads:
@@ -155,6 +138,6 @@ mod tests {
         let after = girder_model(&a, 16, 4).unwrap();
         assert!(!Arc::ptr_eq(&first, &after));
         assert_eq!(first.modes.omega, after.modes.omega);
-        assert!(RECENT.with_borrow(|r| r.len()) <= PER_THREAD);
+        assert!(RECENT.with_borrow(Recent::len) <= PER_THREAD);
     }
 }

@@ -11,5 +11,6 @@ pub mod girder_cache;
 pub mod modal_file;
 pub mod modes;
 pub mod profile;
+pub mod recent;
 pub mod span;
 pub mod viaduct;

@@ -23,6 +23,7 @@ use kane_core::parse::ParseChoiceError;
 use rand::{RngExt, SeedableRng};
 use serde::{Deserialize, Serialize};
 
+use crate::bridge::recent::{self, Recent};
 use crate::bridge::viaduct::Viaduct;
 
 /// ISO 8608 roughness classes, by the geometric mean of `G_d(n0)`.
@@ -396,26 +397,85 @@ impl Sampled {
 /// Grid spacing of sampled roughness, m.
 pub const ROUGHNESS_DX_M: f64 = 0.02;
 
+/// The roughness of one segment: its left wheel track, and its right where it differs.
+#[derive(Debug)]
+struct SegmentRoughness {
+    left: Sampled,
+    right: Option<Sampled>,
+}
+
 /// One road segment: approach, span `k`, or departure.
 #[derive(Clone, Debug)]
 struct Segment {
     start: f64,
     end: f64,
     hog: Hog,
-    rough: Option<Sampled>,
-    /// The right wheel track's roughness where it differs from `rough`.
-    rough_right: Option<Sampled>,
+    /// Shared with the profiles of other crossings of the same road ([`segment_roughness`]).
+    rough: Option<Arc<SegmentRoughness>>,
 }
 
 impl Segment {
     /// The roughness of wheel track `track` (0 left, 1 right).
     #[inline]
     fn roughness(&self, track: usize) -> Option<&Sampled> {
-        match (track, &self.rough_right) {
-            (1, Some(r)) => Some(r),
-            _ => self.rough.as_ref(),
-        }
+        let r = self.rough.as_deref()?;
+        Some(match (track, &r.right) {
+            (1, Some(right)) => right,
+            _ => &r.left,
+        })
     }
+}
+
+/// Most grid points of roughness the process keeps (32 MB of elevations and slopes): the roads
+/// of some hundred different viaducts of 15 spans of 28 m.
+const KEPT_ROUGHNESS_POINTS: usize = 1 << 21;
+
+/// The segment roughness realized last, shared by every thread ([`crate::bridge::recent`]):
+/// the crossings of one road run on any worker, and a lookup is short beside a crossing.
+static RECENT_ROUGHNESS: std::sync::Mutex<Recent<SegmentRoughness>> =
+    std::sync::Mutex::new(Recent::new(usize::MAX, KEPT_ROUGHNESS_POINTS));
+
+/// The roughness of the segment `[start, end]` realized with `seed` from `origin`: the kept
+/// one if any thread realized the same before (a study crosses one road with every vehicle,
+/// speed and hog), else realized (outside the lock) and kept. Bit for bit the same either way:
+/// every input of [`realize`] and [`right_track`] is in the key.
+fn segment_roughness(
+    r: &Roughness,
+    seed: u64,
+    origin: f64,
+    start: f64,
+    end: f64,
+) -> Arc<SegmentRoughness> {
+    let (tracks, coherence) = match r.tracks {
+        RoughnessTracks::Same => (0, 0.0),
+        RoughnessTracks::Independent => (1, 0.0),
+        RoughnessTracks::Correlated { coherence } => (2, coherence),
+    };
+    let key = vec![
+        r.class as u64,
+        r.n_min.to_bits(),
+        r.n_max.to_bits(),
+        r.harmonics as u64,
+        tracks,
+        coherence.to_bits(),
+        seed,
+        origin.to_bits(),
+        start.to_bits(),
+        end.to_bits(),
+    ];
+    let keep = recent::enabled();
+    let kept = || RECENT_ROUGHNESS.lock().unwrap_or_else(|p| p.into_inner());
+    if keep && let Some(v) = kept().find(&key) {
+        return v;
+    }
+    let left = realize(r, seed, origin, start, end);
+    let right = right_track(r, &left, seed, origin, end);
+    let points = left.r.len() * (1 + usize::from(right.is_some()));
+    let v = Arc::new(SegmentRoughness { left, right });
+    if keep {
+        kept().keep(key, v.clone(), points);
+    }
+    v
 }
 
 /// The road profile over a whole viaduct (approach, spans, departure), ready to evaluate.
@@ -545,25 +605,18 @@ impl RoadProfile {
             .into_iter()
             .enumerate()
             .map(|(k, (start, end, hog))| {
-                let sampled = roughness.filter(|_| end > start).map(|r| {
+                let rough = roughness.filter(|_| end > start).map(|r| {
                     let (seed, origin) = match r.joints {
                         RoughnessJoints::Continuous => (r.seed, 0.0),
                         RoughnessJoints::Independent => (segment_seed(r.seed, k as u64), start),
                     };
-                    let left = realize(r, seed, origin, start, end);
-                    let right = right_track(r, &left, seed, origin, end);
-                    (left, right)
+                    segment_roughness(r, seed, origin, start, end)
                 });
-                let (rough, rough_right) = match sampled {
-                    Some((l, r)) => (Some(l), r),
-                    None => (None, None),
-                };
                 Segment {
                     start,
                     end,
                     hog,
                     rough,
-                    rough_right,
                 }
             })
             .collect();
@@ -810,6 +863,40 @@ mod tests {
         let p2 = RoadProfile::new(&v, Hog::None, Some(&r)).unwrap();
         assert_eq!(p1.eval(10.3), p2.eval(10.3));
         assert_ne!(p1.eval(10.3).0, p1.eval(38.3).0);
+    }
+
+    /// A road realized again is the kept one (the same `Arc`), sampled as a
+    /// fresh realization is; another seed, band or track model is realized afresh.
+    #[test]
+    fn one_road_is_realized_once() {
+        let v = viaduct(2);
+        let mut r = Roughness::new(IsoClass::B, 9);
+        r.joints = RoughnessJoints::Independent;
+        let p1 = RoadProfile::new(&v, Hog::None, Some(&r)).unwrap();
+        let p2 = RoadProfile::new(&v, Hog::Sine(0.01), Some(&r)).unwrap();
+        let rough = |p: &RoadProfile, k: usize| p.segments[k].rough.clone().unwrap();
+        assert!(Arc::ptr_eq(&rough(&p1, 1), &rough(&p2, 1)));
+        let (start, end) = (v.supports[1], v.supports[2]);
+        let fresh = realize(&r, segment_seed(r.seed, 2), start, start, end);
+        assert_eq!(rough(&p1, 2).left.r, fresh.r);
+        assert_eq!(rough(&p1, 2).left.slope, fresh.slope);
+        for other in [
+            Roughness {
+                seed: 10,
+                ..r.clone()
+            },
+            Roughness {
+                n_max: 2.0,
+                ..r.clone()
+            },
+            Roughness {
+                tracks: RoughnessTracks::Independent,
+                ..r.clone()
+            },
+        ] {
+            let p = RoadProfile::new(&v, Hog::None, Some(&other)).unwrap();
+            assert!(!Arc::ptr_eq(&rough(&p1, 1), &rough(&p, 1)));
+        }
     }
 
     #[test]

@@ -125,15 +125,17 @@ fn a_stock_gives_the_rows_of_separate_sweeps() {
     );
 }
 
-/// The girder models a stock run keeps (`bridge::girder_cache`) change no number: the same stock
-/// swept with every model built afresh and with the models kept gives byte-identical files, and
-/// the kept run did reuse them. The counts are process-wide and other tests may add to them
-/// beside this one, so they are bounded from below only: with the cache off each of the 8
-/// crossings of the two continuous girders builds its model; with it on, on one thread, each
-/// girder's 4 crossings build it at most once, so at least 3 of them reuse it.
+/// What a stock run keeps (`bridge::recent`: girder models, roughness realizations) changes no
+/// number: the same stock on smooth and rough roads swept with everything computed afresh and
+/// with it kept gives byte-identical files, and the kept run did reuse the girders. The counts
+/// are process-wide and other tests may add to them beside this one, so they are bounded from
+/// below only: with keeping off each of the 16 crossings of the two continuous girders builds
+/// its model; with it on, on one thread, each girder's 8 crossings build it at most once, so at
+/// least 7 of them reuse it.
 #[test]
 fn kept_girder_models_give_the_same_stock_file() {
-    use vbi_solver::bridge::girder_cache::{counts, set_enabled};
+    use vbi_solver::bridge::girder_cache::counts;
+    use vbi_solver::bridge::recent::set_enabled;
     let d = tempfile::tempdir().unwrap();
     let stock = d.path().join("stock.csv");
     std::fs::write(
@@ -149,6 +151,7 @@ fn kept_girder_models_give_the_same_stock_file() {
     let st = axes(Study {
         base: base(),
         bridges: Some(stock),
+        roughness: vec![None, Some(vbi_solver::bridge::profile::IsoClass::B)],
         ..Study::default()
     });
     let sweep_to = |name: &str, threads: usize| {
@@ -168,8 +171,8 @@ fn kept_girder_models_give_the_same_stock_file() {
     set_enabled(true);
     let kept = sweep_to("kept.csv", 1);
     let (_, reused2) = counts();
-    assert!(built1 - built0 >= 8, "built {}", built1 - built0);
-    assert!(reused2 - reused1 >= 6, "reused {}", reused2 - reused1);
+    assert!(built1 - built0 >= 16, "built {}", built1 - built0);
+    assert!(reused2 - reused1 >= 14, "reused {}", reused2 - reused1);
     assert!(fresh == kept, "the files differ");
 }
 

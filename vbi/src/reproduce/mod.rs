@@ -23,7 +23,7 @@ use std::path::Path;
 use std::time::Instant;
 
 use vbi_solver::study::Study;
-use vbi_solver::study::sweep::{SweepOptions, VehicleResolver, sweep_with_progress};
+use vbi_solver::study::sweep::{SweepOptions, SweepReport, VehicleResolver, sweep};
 
 pub use error::ReproduceError;
 pub use paper::{LABELS, TABLE3, TARGETS, VEHICLES};
@@ -89,11 +89,11 @@ pub fn reproduce(
             }
         }
     }
-    let mut data = data::Data::new();
-    let mut runs = Vec::new();
-    for n in &names {
-        let st: Study = studies::known(n);
-        let path = dir.join(format!("{n}.csv"));
+    // The data sets are independent sweeps: all run at once, so that neither core idles while
+    // one sweep finishes its last long crossing or reads its file back (their results do not
+    // depend on the threads or the order).
+    let studies: Vec<Study> = names.iter().map(|n| studies::known(n)).collect();
+    for (n, st) in names.iter().zip(&studies) {
         write(&dir.join(format!("{n}.ron")), &st.to_ron())?;
         if progress {
             let cases = st.cases().map_err(|source| ReproduceError::Study {
@@ -102,8 +102,11 @@ pub fn reproduce(
             })?;
             note!("{n}: {} cases", cases.len());
         }
-        let r = sweep_with_progress(
-            &st,
+    }
+    let one = |n: &str, st: &Study| -> Result<(Vec<data::Row>, SweepReport), ReproduceError> {
+        let path = dir.join(format!("{n}.csv"));
+        let r = sweep(
+            st,
             &SweepOptions {
                 out: path.clone(),
                 shard: None,
@@ -114,13 +117,39 @@ pub fn reproduce(
                 ..SweepOptions::default()
             },
             resolve,
-            &mut crate::progress::SweepProgress::new(progress),
         )
         .map_err(|source| ReproduceError::Sweep {
             name: n.to_string(),
             source: Box::new(source),
         })?;
-        data.insert(n.to_string(), data::load(&path)?);
+        if progress {
+            note!(
+                "{n}: {} cases ({} computed) in {:.1} s",
+                r.cases,
+                r.computed,
+                r.seconds
+            );
+        }
+        Ok((data::load(&path)?, r))
+    };
+    let done: Vec<Result<(Vec<data::Row>, SweepReport), ReproduceError>> =
+        std::thread::scope(|scope| {
+            let handles: Vec<_> = names
+                .iter()
+                .zip(&studies)
+                .map(|(n, st)| scope.spawn(move || one(n, st)))
+                .collect();
+            handles
+                .into_iter()
+                .map(|h| h.join().unwrap_or_else(|p| std::panic::resume_unwind(p)))
+                .collect()
+        });
+    let mut data = data::Data::new();
+    let mut runs = Vec::new();
+    // The first failure in the order of the data sets, as when they ran one after another.
+    for (n, d) in names.iter().zip(done) {
+        let (rows, r) = d?;
+        data.insert(n.to_string(), rows);
         runs.push((n.to_string(), r));
     }
     let t_data = t0.elapsed().as_secs_f64();

@@ -47,8 +47,10 @@ pub(crate) fn markdown(r: &Run<'_>) -> String {
     );
     md.push_str(&r.assumptions);
     md.push_str(
-        "\n## Runs\n\nWall time of each data set on this machine in this run (shared; compare \
-         rows, not runs). `crossings` counts the crossings integrated (superposition: one per \
+        "\n## Runs\n\nWall time of each data set on this machine in this run, from its start to \
+         its end: the data sets run at the same time and share the cores, so a row's rates are \
+         less than the data set would get alone (and the machine is shared; compare rows, not \
+         runs). `crossings` counts the crossings integrated (superposition: one per \
          component), `cases/s` the cases delivered per second, `steps/s` the integrated time \
          steps per second (approximate: run length / dt).\n\n\
          | data set | cases | resumed | computed | crossings | s | cases/s | crossings/s | steps/s |\n\

@@ -254,17 +254,20 @@ fn cost(runs: &[(String, SweepReport)]) -> Option<String> {
         return None;
     }
     // The crossings of a sweep scale with the number of speeds (spans are branches of one
-    // crossing), so the time scales with it too.
-    let extra = r.seconds * r.cases as f64 / r.computed as f64 * (finer / ours - 1.0);
+    // crossing), so the time scales with it too; counted in crossings, since the data sets run
+    // at the same time and one's wall time is not its own.
+    // (Of the whole data set: a resumed run computed only some of its cases.)
+    let full = r.crossings as f64 * r.cases as f64 / r.computed as f64;
+    let crossings = full * finer / ours;
     Some(format!(
         "- Fig. 11 uses speeds by {} km/h (the paper: {} km/h); by {} km/h `nspan_speed` would cross \
-         {finer:.0} speeds instead of {ours:.0}, about {extra:.0} s more at this run's rate \
-         ({:.2} s for {} cases).",
+         {finer:.0} speeds instead of {ours:.0}, {crossings:.0} long crossings instead of {full:.0} \
+         ({:.2} s for its {} cases here, beside the other data sets).",
         num(s),
         num(FIG11_SPEED_STEP_KMH),
         num(FIG11_SPEED_STEP_KMH),
         r.seconds,
-        r.computed
+        r.cases
     ))
 }
 
