@@ -94,7 +94,10 @@ pub fn clear_thread() {
 /// Girder models built and reused since the process started, over all threads:
 /// `(built, reused)`.
 pub fn counts() -> (u64, u64) {
-    (BUILT.load(Ordering::Relaxed), REUSED.load(Ordering::Relaxed))
+    (
+        BUILT.load(Ordering::Relaxed),
+        REUSED.load(Ordering::Relaxed),
+    )
 }
 
 #[cfg(test)]

@@ -412,8 +412,8 @@ impl Sample {
                 format!("{:>10}", 0)
             } else {
                 let (st, ms, setup, us) = means(&cont);
-                let kept = cont.iter().map(|t| t.kept_setup_s).sum::<f64>() * 1e3
-                    / cont.len() as f64;
+                let kept =
+                    cont.iter().map(|t| t.kept_setup_s).sum::<f64>() * 1e3 / cont.len() as f64;
                 format!(
                     "{:>10} {st:>8.0} {ms:>9.2} {setup:>9.2} {kept:>9.2} {us:>8.3}",
                     cont.len()
