@@ -558,16 +558,22 @@ fn bench_stock_samples_a_stock_study_and_projects_it() {
                 || l.starts_with("10000 bridges of the same mix")
         })
         .collect();
-    assert_eq!(projected.len(), 2, "{text}");
+    // Each study projected twice: every crossing building its girder's model, and the models
+    // kept for the 183 crossings of a bridge.
+    assert_eq!(projected.len(), 4, "{text}");
+    for (line, count, how) in [
+        (0, "366", "each crossing builds its model"),
+        (1, "366", "models kept"),
+        (2, "1830000", "each crossing builds its model"),
+        (3, "1830000", "models kept"),
+    ] {
+        let l = projected[line];
+        assert!(l.split_whitespace().any(|w| w == count), "{l}");
+        assert!(l.contains(how), "{l}");
+    }
     assert!(
-        projected[0].split_whitespace().any(|w| w == "366"),
-        "{}",
-        projected[0]
-    );
-    assert!(
-        projected[1].split_whitespace().any(|w| w == "1830000"),
-        "{}",
-        projected[1]
+        text.contains("with each girder's model kept for the 183 crossings of its bridge"),
+        "{text}"
     );
     let _ = std::fs::remove_dir_all(&tmp);
 }
