@@ -96,11 +96,12 @@ pub fn reproduce(
     for (n, st) in names.iter().zip(&studies) {
         write(&dir.join(format!("{n}.ron")), &st.to_ron())?;
         if progress {
-            let cases = st.cases().map_err(|source| ReproduceError::Study {
+            // Counted, not built: the sweep builds the grid (51,546 cases for Fig. 5).
+            let cases = st.count().map_err(|source| ReproduceError::Study {
                 name: n.to_string(),
                 source: Box::new(source),
             })?;
-            note!("{n}: {} cases", cases.len());
+            note!("{n}: {cases} cases");
         }
     }
     let one = |n: &str, st: &Study| -> Result<(Vec<data::Row>, SweepReport), ReproduceError> {
