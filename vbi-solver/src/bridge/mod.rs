@@ -7,8 +7,10 @@
 pub mod block;
 pub mod deck;
 pub mod girder;
+pub mod girder_cache;
 pub mod modal_file;
 pub mod modes;
 pub mod profile;
+pub mod recent;
 pub mod span;
 pub mod viaduct;
