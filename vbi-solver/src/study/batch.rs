@@ -267,7 +267,10 @@ fn superpose(
     let run = |veh: &LinearVehicle,
                profile: RoadProfile|
      -> Result<(Histories, CoupledSystem), BatchError> {
+        // In the case's lane, as its own crossing (`Scenario::couple`): a modal file's
+        // shapes along the wheel tracks see where the wheels run.
         let sys = CoupledSystem::new(veh.clone(), viaduct.clone(), profile, speed)
+            .and_then(|s| s.with_lane_offset(first.lane_offset_m))
             .map_err(ScenarioError::from)?;
         let steps = (sys.duration() / dt).ceil() as usize;
         let probes = MidspanProbes::new(&sys, opts.static_method);
@@ -290,8 +293,10 @@ fn superpose(
     if let Some(class) = first.roughness {
         for &seed in seeds {
             let hogs = vec![Hog::None; ns];
+            // Each wheel track's road as the case's own (`Scenario::profile`).
             let r = Roughness {
                 joints: first.roughness_joints,
+                tracks: first.roughness_tracks,
                 ..Roughness::new(class, seed)
             };
             let p =

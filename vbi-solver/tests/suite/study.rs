@@ -653,12 +653,13 @@ fn sweeps_over_the_lane_and_the_torsion() {
     let _ = std::fs::remove_dir_all(&d);
 }
 
-/// Wheel tracks with roughness of their own: superposition's components ride one road under
-/// both tracks, so such cases run directly and equal their scenario run alone, bit for bit
-/// (a 3-D vehicle rolls on independent tracks even over a deck that does not twist); a group
-/// of the same road is superposed and agrees to 1e-9.
+/// Wheel tracks with roughness of their own are superposed on their own roads: each
+/// realization's component crossing rides the case's two tracks, so every case agrees with its
+/// scenario run alone to 1e-9 (a 3-D vehicle rolls on independent tracks even over a deck that
+/// does not twist). Before the components took the tracks' roads, they rode one road under
+/// both, and the independent tracks' superposed DAF was 1.4655 against 1.2268 run alone.
 #[test]
-fn wheel_tracks_of_their_own_run_directly() {
+fn wheel_tracks_of_their_own_superpose_on_their_own_roads() {
     use vbi_solver::bridge::profile::RoughnessTracks;
     let study = |tracks: RoughnessTracks| Study {
         base: Scenario {
@@ -676,17 +677,16 @@ fn wheel_tracks_of_their_own_run_directly() {
         ..Study::default()
     };
     let d = dir("tracks");
-    for (tracks, superposed) in [
-        (RoughnessTracks::Independent, false),
-        (RoughnessTracks::Same, true),
-    ] {
+    for tracks in [RoughnessTracks::Independent, RoughnessTracks::Same] {
         let st = study(tracks);
         let a = d.join(format!("{tracks:?}.csv"));
-        sweep(&st, &opts(&a, 2), &resolve).unwrap();
+        let report = sweep(&st, &opts(&a, 2), &resolve).unwrap();
         let t = SweepTable::read(&a).unwrap();
         let cases = st.cases().unwrap();
         assert_eq!(cases.len(), 8);
-        assert_rows_are_runs(&t, &cases, |_| superposed);
+        // Superposed: the static loads, the unit hog and one crossing per realization.
+        assert_eq!(report.crossings, 4, "{tracks:?}");
+        assert_rows_are_runs(&t, &cases, |_| true);
     }
     let _ = std::fs::remove_dir_all(&d);
 }

@@ -767,9 +767,8 @@ impl Stepper for FastStepper<'_> {
 
     /// One step. With [`Contact::Separating`] the step is checked for a tyre whose contact
     /// indicator changed sign (a tyre that left or landed): it is then redone from its start,
-    /// to the instant located by [`contact::crossing_fraction`] with the old contact set and
-    /// on from there with the new one, and the rest checked again (at most [`MAX_SPLITS`]
-    /// times). A step without an event is the step `Linear` takes, bit for bit.
+    /// to the instant located by linear interpolation of the indicator with the old contact
+    /// set and on from there with the new one, and the rest checked again (at most 8 times). A step without an event is the step `Linear` takes, bit for bit.
     fn step(&mut self) -> Result<(), IntegrationError> {
         if !self.separating {
             return self.advance_any();

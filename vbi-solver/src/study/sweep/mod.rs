@@ -341,16 +341,12 @@ fn prefix_key(s: &Scenario) -> Option<String> {
     Some(k.to_ron())
 }
 
-/// Whether superposition ([`crate::study::batch`]) would compute `s` as written: its
-/// component crossings put the vehicle on the deck's centre line with one road under both
-/// wheel tracks, so a lane offset or wheel tracks of their own run directly. So do cases
-/// whose rows carry torsional results ([`table::has_deck_results`]), which only a crossing of
-/// their own computes.
+/// Whether superposition ([`crate::study::batch`]) computes every column of `s`'s rows: its
+/// component crossings run in the case's lane and on its wheel tracks' roads, but record the
+/// midspans only, so cases whose rows carry torsional results ([`table::has_deck_results`])
+/// run directly.
 fn superposable(s: &Scenario) -> bool {
-    use crate::bridge::profile::RoughnessTracks;
-    s.lane_offset_m == 0.0
-        && (s.roughness.is_none() || s.roughness_tracks == RoughnessTracks::Same)
-        && !table::has_deck_results(s)
+    !table::has_deck_results(s)
 }
 
 /// How each case of `cases` (grid order) is computed. Decided on whole groups and the whole
