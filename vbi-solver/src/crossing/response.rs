@@ -28,7 +28,7 @@ use crate::crossing::history::{Layout, Observer, PROGRESS_EVERY, Sample, Unobser
 use crate::crossing::integrate::{
     FastStepper, IntegrationError, Newmark, State, Stepper, default_dt,
 };
-use crate::crossing::static_search;
+use crate::crossing::static_search::{self, golden};
 use crate::crossing::torsion::{SpanTorsion, TorsionPeaks, TwistProbes};
 use crate::crossing::traffic::Direction;
 
@@ -353,21 +353,6 @@ pub fn static_peaks(sys: &CoupledSystem, k: usize, method: StaticMethod) -> (f64
 
 /// A section's static influence line at a position along its block and a lateral position.
 type InfluenceLine = dyn Fn(f64, f64) -> f64;
-
-/// Golden-section refinement of the largest `f` on `[a, b]` (60 divisions: the bracket
-/// shrinks 1e-12-fold), with the best value `best` found so far.
-fn golden(f: &dyn Fn(f64) -> f64, (mut a, mut b): (f64, f64), best: f64) -> f64 {
-    let g = 0.5 * (5f64.sqrt() - 1.0);
-    for _ in 0..60 {
-        let (c1, c2) = (b - g * (b - a), a + g * (b - a));
-        if f(c1) > f(c2) {
-            b = c2;
-        } else {
-            a = c1;
-        }
-    }
-    best.max(f(0.5 * (a + b)))
-}
 
 /// [`static_peaks`] of one vehicle: the largest static response over the positions `X` of its
 /// front axle (relative to the block's start) that it reaches over the run. Tyre `i` stands at

@@ -176,7 +176,12 @@ pub(crate) fn scan_max(
     if h == 0.0 {
         return best.1;
     }
-    let (mut a, mut b) = ((best.0 - h).max(lo), (best.0 + h).min(hi));
+    golden(f, ((best.0 - h).max(lo), (best.0 + h).min(hi)), best.1)
+}
+
+/// Golden-section refinement of the largest `f` on `[a, b]` (60 divisions: the bracket
+/// shrinks 1e-12-fold), with the best value `best` found so far.
+pub(crate) fn golden(f: &dyn Fn(f64) -> f64, (mut a, mut b): (f64, f64), best: f64) -> f64 {
     let g = 0.5 * (5f64.sqrt() - 1.0);
     for _ in 0..60 {
         let (c1, c2) = (b - g * (b - a), a + g * (b - a));
@@ -186,5 +191,5 @@ pub(crate) fn scan_max(
             a = c1;
         }
     }
-    best.1.max(f(0.5 * (a + b)))
+    best.max(f(0.5 * (a + b)))
 }
