@@ -236,7 +236,7 @@ impl FileDigests {
 }
 
 /// The identity of a case: a hash of its scenario's RON text, of the content (not the path) of
-/// every file it refers to (a vehicle description, `hog_csv`, `profile_csv`, a modal file) and of
+/// every file it refers to (a vehicle description, its traffic's, `hog_csv`, `profile_csv`, a modal file) and of
 /// [`NUMERICS_VERSION`]. Editing a vehicle file, or a solver that computes differently, gives
 /// new identities, so a resumed sweep never keeps rows computed with what no longer holds.
 pub fn case_identity(s: &Scenario, files: &mut FileDigests) -> Result<String, StudyError> {
@@ -246,6 +246,15 @@ pub fn case_identity(s: &Scenario, files: &mut FileDigests) -> Result<String, St
             "\nvehicle {}",
             files.of(Path::new(&s.vehicle), "vehicle file")?
         );
+    }
+    // Each vehicle of a traffic may be a file of its own.
+    for t in s.traffic.iter().flatten() {
+        if crate::vehicle::is_file(&t.vehicle) {
+            text += &format!(
+                "\ntraffic vehicle {}",
+                files.of(Path::new(&t.vehicle), "traffic vehicle file")?
+            );
+        }
     }
     if let Some(p) = &s.hog_csv {
         text += &format!("\nhog_csv {}", files.of(p, "hog_csv")?);

@@ -482,6 +482,56 @@ fn an_edited_vehicle_or_hog_table_is_not_resumed() {
     refused(&run(&axis, d.path()), 2, "hog_csv");
 }
 
+/// The same for a vehicle of a traffic given by its own file (the scenario names it in
+/// `traffic`, not in `vehicle`): editing it and resuming refuses the old rows. (Before, the
+/// rows of the lighter car were resumed as the heavier one's: DAF 1.0575 kept against 1.0030.)
+#[test]
+fn an_edited_traffic_vehicle_is_not_resumed() {
+    let d = Scratch::new("traffic-content");
+    let ron = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../vehicles/ron/quarter-car.ron"),
+    )
+    .unwrap();
+    std::fs::write(d.join("car.ron"), &ron).unwrap();
+    std::fs::write(
+        d.join("base.ron"),
+        "(spans: 1, span_length_m: 20.0, modes: 3, static_loads: Equilibrium, traffic: Some([\
+         (vehicle: \"car.ron\", start_m: 0.0, speed_kmh: 60.0), \
+         (vehicle: \"quarter-car\", start_m: -10.0, speed_kmh: 60.0)]))",
+    )
+    .unwrap();
+    let args: Vec<String> = [
+        "sweep",
+        "--scenario",
+        "base.ron",
+        "--hog-mm",
+        "0,10",
+        "--quiet",
+        "--out",
+        "v.csv",
+    ]
+    .map(String::from)
+    .to_vec();
+    ok(&run(&args, d.path()));
+    let old = read(&d.join("v.csv"));
+    assert!(ron.contains("\"m_s\": 250.0"));
+    std::fs::write(
+        d.join("car.ron"),
+        ron.replace("\"m_s\": 250.0", "\"m_s\": 400.0"),
+    )
+    .unwrap();
+    refused(&run(&args, d.path()), 2, "--discard-stale");
+    assert_eq!(read(&d.join("v.csv")), old);
+    let mut fresh = args.clone();
+    *fresh.last_mut().unwrap() = "w.csv".into();
+    ok(&run(&fresh, d.path()));
+    assert_ne!(
+        read(&d.join("w.csv")),
+        old,
+        "a heavier body changes the numbers"
+    );
+}
+
 /// A corrupted value in a resumed file (a result that is not a number, an input column that
 /// no longer matches its case) is not kept as a finished case: the case is computed again, a
 /// warning says so, and the file equals the fresh run.
