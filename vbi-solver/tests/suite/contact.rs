@@ -8,12 +8,13 @@ use std::f64::consts::PI;
 
 use kane_core::numeric::{LinearVehicle, Tyre};
 use nalgebra::DMatrix;
-use vbi_solver::bridge::profile::{IsoClass, RoadProfile, Table};
+use vbi_solver::bridge::profile::{Hog, IsoClass, RoadProfile, Table};
 use vbi_solver::bridge::span::{Damping, Span};
 use vbi_solver::bridge::viaduct::Viaduct;
 use vbi_solver::crossing::coupling::{Contact, CoupledSystem};
 use vbi_solver::crossing::integrate::{DenseStepper, FastStepper, Newmark, Stepper};
 use vbi_solver::crossing::scenario::Scenario;
+use vbi_solver::crossing::traffic::{Direction, Motion};
 
 /// The right-hand side `s' = f(t, s)` of a first-order system, written into its last argument.
 type Rhs<'a> = &'a dyn Fn(f64, &[f64], &mut [f64]);
@@ -547,4 +548,111 @@ fn block_slopes_are_the_derivatives_of_the_shapes() {
             }
         }
     }
+}
+
+/// A cosine bump 50 mm high over 1.2 m centred on `x_c`, sampled every 0.1 mm.
+fn bump_at(x_c: f64) -> Table {
+    let (x, y): (Vec<f64>, Vec<f64>) = (0..=12000)
+        .map(|k| {
+            let s = k as f64 * 1e-4;
+            (x_c - 0.6 + s, 0.025 * (1.0 - (2.0 * PI * s / 1.2).cos()))
+        })
+        .unzip();
+    Table::new(x, y).unwrap()
+}
+
+/// Traffic with separating, damped tyres over a continuous girder and its mirror image: a
+/// half car driving forward from the approach and another (other tyre damping) driving
+/// backward from a standing start on the deck, thrown off a bump over an interior support
+/// (a support and an element boundary of the sampled shapes). The mirrored run (every
+/// direction reversed, spans, bump and starts mirrored) must give each tyre the same force,
+/// flight and time in the air at every step: the convective term `c_i v_i N'_i.eta` changes
+/// sign with both the velocity and the mirrored slope, so any sign slip in one direction
+/// shows here.
+#[test]
+fn separating_damped_traffic_backward_over_the_mirrored_girder_equals_forward() {
+    let props = [
+        (12.0, 8000.0, 4.0e9),
+        (9.0, 7000.0, 3.0e9),
+        (15.0, 9000.0, 6.0e9),
+    ];
+    let girder = |p: &[(f64, f64, f64)]| -> Vec<Span> {
+        p.iter()
+            .map(|&(l, mu, ei)| Span {
+                length_m: l,
+                mass_per_length: mu,
+                flexural_rigidity: ei,
+                modes: 3,
+                damping: Damping::Ratio(0.02),
+            })
+            .collect()
+    };
+    let length: f64 = props.iter().map(|p| p.0).sum();
+    let mirrored: Vec<_> = props.iter().rev().copied().collect();
+    let motion = |start: f64, speed: f64, direction: Direction| Motion {
+        start,
+        speed,
+        accel: 0.0,
+        direction,
+    };
+    let system = |p: &[(f64, f64, f64)], support: f64, dirs: [Direction; 2], starts: [f64; 2]| {
+        let v = Viaduct::continuous(&girder(p), 8, 6.0, 6.0).unwrap();
+        let road = RoadProfile::new(&v, Hog::None, None)
+            .unwrap()
+            .with_extra(bump_at(support));
+        CoupledSystem::with_traffic(
+            vec![
+                (common::half_car(2.0e4), motion(starts[0], 20.0, dirs[0])),
+                (common::half_car(5.0e3), motion(starts[1], 15.0, dirs[1])),
+            ],
+            v,
+            road,
+            6.0,
+        )
+        .unwrap()
+        .with_contact(Contact::Separating)
+    };
+    use Direction::{Backward, Forward};
+    // No tyre on a node of the bump's table at a step's end (the road's rate, piecewise
+    // constant there, would take either side), nor on a support (where the road is smooth, but
+    // the step ends on a joint of both runs).
+    let (bump, start) = (12.000_05, 30.3);
+    let a = system(&props, bump, [Forward, Backward], [-6.0, start]);
+    let b = system(
+        &mirrored,
+        length - bump,
+        [Backward, Forward],
+        [length + 6.0, length - start],
+    );
+    let dt = 5.0e-4;
+    let mut sa = FastStepper::new(&a, Newmark::default(), dt).unwrap();
+    let mut sb = FastStepper::new(&b, Newmark::default(), dt).unwrap();
+    let steps = (a.duration() / dt).ceil() as usize;
+    assert_eq!(steps, (b.duration() / dt).ceil() as usize);
+    let (mut worst, mut peak, mut flights) = (0.0f64, 0.0f64, 0);
+    let mut was = [false; 4];
+    for _ in 0..steps {
+        sa.step().unwrap();
+        sb.step().unwrap();
+        let (x, y) = (sa.state(), sb.state());
+        for i in 0..4 {
+            worst = worst.max((x.tyre_forces[i] - y.tyre_forces[i]).abs());
+            peak = peak.max(x.tyre_forces[i].abs());
+            assert_eq!(
+                x.tyre_airborne[i], y.tyre_airborne[i],
+                "tyre {i} at {}",
+                x.time
+            );
+            assert!((x.tyre_air_time[i] - y.tyre_air_time[i]).abs() < 1e-9);
+            flights += usize::from(x.tyre_airborne[i] && !was[i]);
+            was[i] = x.tyre_airborne[i];
+        }
+    }
+    assert!(
+        flights >= 2,
+        "the bump must throw tyres off: {flights} flights"
+    );
+    // The same equations on mirrored girders: eigenvectors and phases differ in their last
+    // bits (as in the traffic's mirror test): 1e-11 of the peak force measured.
+    assert!(worst < 1e-9 * peak, "{worst:e} of {peak:e}");
 }
