@@ -640,6 +640,34 @@ mod tests {
                 }),
                 ..d()
             },
+            // Separating tyres that leave the road on span 1 (the fork carries their flights
+            // and contact indicators), two vehicles of traffic, one starting on the deck.
+            Scenario {
+                vehicle: "rigid-2".into(),
+                spans: 2,
+                speed_kmh: 120.0,
+                roughness: Some(IsoClass::H),
+                contact: crate::crossing::coupling::Contact::Separating,
+                traffic: Some(vec![
+                    super::super::TrafficVehicle {
+                        vehicle: "rigid-2".into(),
+                        start_m: 4.0,
+                        speed_kmh: 110.0,
+                        accel_ms2: 0.0,
+                        direction: crate::crossing::traffic::Direction::Forward,
+                        static_loads: None,
+                    },
+                    super::super::TrafficVehicle {
+                        vehicle: "quarter-car".into(),
+                        start_m: -15.0,
+                        speed_kmh: 120.0,
+                        accel_ms2: -1.0,
+                        direction: crate::crossing::traffic::Direction::Forward,
+                        static_loads: Some(kane_core::StaticLoads::Equilibrium),
+                    },
+                ]),
+                ..d()
+            },
         ]
     }
 
@@ -671,6 +699,13 @@ mod tests {
             assert_eq!(got_single.span_results, single.span_results, "{label}");
             assert_eq!(got_single.tyres, single.tyres, "{label}");
             assert_eq!(got_single.steps, single.steps, "{label}");
+            if s.contact == crate::crossing::coupling::Contact::Separating {
+                let flew = |c: &Crossing| c.tyres.iter().any(|t| t.time_in_air_s > Some(0.0));
+                assert!(
+                    flew(&single) && flew(&viaduct),
+                    "{label}: no tyre left the road"
+                );
+            }
         }
     }
 
