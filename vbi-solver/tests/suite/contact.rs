@@ -656,3 +656,58 @@ fn separating_damped_traffic_backward_over_the_mirrored_girder_equals_forward() 
     // bits (as in the traffic's mirror test): 1e-11 of the peak force measured.
     assert!(worst < 1e-9 * peak, "{worst:e} of {peak:e}");
 }
+
+/// Vehicles interact only through the deck: with separating tyres, a damped quarter car thrown
+/// off a bump on the approach (it leaves and lands there, [`bounce`]) while a half car that
+/// started on the deck crosses it must fly as it does alone, and the half car must be loaded
+/// as it is alone, until the quarter car reaches the bridge. The quarter car's flight is
+/// its own bit for bit; the half car's forces move by 2.5e-5 N of 1.1e5 N (measured): a
+/// tyre's event splits the step of the whole system, so the half car takes two Newmark
+/// sub-steps there instead of one (a truncation-level change, not a coupling).
+#[test]
+fn a_tyre_flying_on_the_approach_leaves_the_traffic_on_the_deck_as_it_is_alone() {
+    let ct = 3.0e3;
+    let span = common::paper_span(5, 0.02);
+    let v = Viaduct::uniform(&span, 2, -X0, 10.0).unwrap();
+    let road = RoadProfile::smooth(&v).with_extra(bump_at(-19.4));
+    let quarter = (bouncing_quarter_car(ct), Motion::constant(X0, VQ));
+    let half = (
+        common::half_car(2.0e4),
+        Motion {
+            start: 5.0,
+            speed: 15.0,
+            accel: 0.0,
+            direction: Direction::Forward,
+        },
+    );
+    let system = |vehicles| {
+        CoupledSystem::with_traffic(vehicles, v.clone(), road.clone(), 10.0)
+            .unwrap()
+            .with_contact(Contact::Separating)
+    };
+    let both = system(vec![half.clone(), quarter.clone()]);
+    let (half_alone, quarter_alone) = (system(vec![half]), system(vec![quarter]));
+    let dt = 5.0e-4;
+    let mut s = FastStepper::new(&both, Newmark::default(), dt).unwrap();
+    let mut h = FastStepper::new(&half_alone, Newmark::default(), dt).unwrap();
+    let mut q = FastStepper::new(&quarter_alone, Newmark::default(), dt).unwrap();
+    // The quarter car reaches the bridge at -X0 / VQ = 1.5 s.
+    let (mut worst, mut peak, mut flew) = (0.0f64, 0.0f64, false);
+    for _ in 0..(1.45 / dt) as usize {
+        s.step().unwrap();
+        h.step().unwrap();
+        q.step().unwrap();
+        let (s, h, q) = (s.state(), h.state(), q.state());
+        let alone = [h.tyre_forces[0], h.tyre_forces[1], q.tyre_forces[0]];
+        for (a, b) in s.tyre_forces.iter().zip(alone) {
+            worst = worst.max((a - b).abs());
+            peak = peak.max(b.abs());
+        }
+        assert_eq!(s.tyre_airborne[2], q.tyre_airborne[0], "at {}", s.time);
+        assert_eq!(s.tyre_air_time[2], q.tyre_air_time[0]);
+        flew |= q.tyre_airborne[0];
+        assert!(h.tyre_block[0] != vbi_solver::crossing::integrate::OFF_BRIDGE);
+    }
+    assert!(flew, "the bump must throw the quarter car off");
+    assert!(worst <= 1e-9 * peak, "{worst:e} of {peak:e}");
+}
