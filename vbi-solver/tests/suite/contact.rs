@@ -711,3 +711,59 @@ fn a_tyre_flying_on_the_approach_leaves_the_traffic_on_the_deck_as_it_is_alone()
     assert!(flew, "the bump must throw the quarter car off");
     assert!(worst <= 1e-9 * peak, "{worst:e} of {peak:e}");
 }
+
+/// A stepper continued from another while a tyre is in the air (how a sweep over the number
+/// of spans branches its shorter viaducts off the longest with separating tyres,
+/// `prefix_viaducts`) goes on as the other does, bit for bit, also when the tyre lands in the
+/// first step after the branch. (`set_state`, which takes the tyre forces for the contact
+/// indicators, put that landing at the step's start: 17.6 us less in the air.)
+#[test]
+fn a_stepper_continued_with_a_tyre_in_the_air_goes_on_as_the_original() {
+    let s = Scenario {
+        vehicle: "rigid-2".into(),
+        spans: 2,
+        speed_kmh: 120.0,
+        roughness: Some(IsoClass::H),
+        contact: Contact::Separating,
+        ..Scenario::default()
+    };
+    let sys = s.system().unwrap();
+    let dt = 2.0e-4;
+    // The step in which a tyre first lands (after a flight of some steps).
+    let mut probe = FastStepper::new(&sys, Newmark::default(), dt).unwrap();
+    let (mut n, mut was) = (0usize, false);
+    loop {
+        probe.step().unwrap();
+        n += 1;
+        let air = probe.state().tyre_airborne[0];
+        if was && !air {
+            break;
+        }
+        was = air;
+    }
+    // Branched at the start of that step, and at the start of the one before.
+    for back in [1, 2] {
+        check_branch(&sys, dt, n - back);
+    }
+}
+
+fn check_branch(sys: &CoupledSystem, dt: f64, at: usize) {
+    let mut main = FastStepper::new(sys, Newmark::default(), dt).unwrap();
+    for _ in 0..at {
+        main.step().unwrap();
+    }
+    assert!(main.state().tyre_airborne[0]);
+    let mut branch = FastStepper::new(sys, Newmark::default(), dt).unwrap();
+    branch.continue_from(&main).unwrap();
+    for _ in 0..2000 {
+        main.step().unwrap();
+        branch.step().unwrap();
+        let (a, b) = (main.state(), branch.state());
+        assert_eq!(
+            a.tyre_forces, b.tyre_forces,
+            "branched at step {at}, at {} s",
+            a.time
+        );
+        assert_eq!(a.tyre_air_time, b.tyre_air_time, "branched at step {at}");
+    }
+}

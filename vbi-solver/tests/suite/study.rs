@@ -928,3 +928,38 @@ fn deck_axes_resume_refuse_and_shard() {
     assert_eq!(read(&m), single);
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// The same with separating tyres that leave the road and land: a rigid truck on a Class H
+/// road at 100 km/h, whose tyre leaves or lands in the step after the 1-span viaduct branches
+/// off. The branch must carry each tyre's contact indicator (it took the tyre forces, which
+/// put the event at the step's start: DAF 19.23296 against the direct run's 19.23175).
+#[test]
+fn prefix_viaducts_with_tyres_in_the_air_equal_direct_runs() {
+    let v = vehicle("rigid-2");
+    let s = Scenario {
+        vehicle: "rigid-2".into(),
+        span_length_m: 16.0,
+        speed_kmh: 100.0,
+        roughness: Some(IsoClass::H),
+        seed: 1,
+        contact: vbi_solver::crossing::coupling::Contact::Separating,
+        ..Scenario::default()
+    };
+    let g = vbi_solver::study::batch::prefix_viaducts(&s, &v, 4).unwrap();
+    for n in 1..=4 {
+        let d = direct(
+            &Scenario {
+                spans: n,
+                ..s.clone()
+            },
+            &v,
+        )
+        .unwrap();
+        assert_eq!(g.dt, d.dt);
+        assert_same(
+            &g.case_results[n - 1],
+            &d.span_results,
+            &format!("{n} spans"),
+        );
+    }
+}

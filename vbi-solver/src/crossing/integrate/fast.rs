@@ -430,7 +430,10 @@ impl<'s> FastStepper<'s> {
     /// whose first spans equal this system's (e.g. a longer viaduct, before any tyre has left
     /// the spans this system has): time, step, vehicle and modal displacements, velocities,
     /// accelerations, tyre forces and span activity are copied; the tyre phases are recomputed
-    /// exactly at the next step. Used by `batch::prefix_viaducts`.
+    /// exactly at the next step. Used by `batch::prefix_viaducts` for glued tyres: a
+    /// separating tyre's contact indicator is taken as its force (zero in the air), which
+    /// would put an event in the next step at its start; [`FastStepper::continue_from`]
+    /// carries the indicators.
     pub fn set_state(&mut self, state: &State<'_>) -> Result<(), IntegrationError> {
         self.st.set(state)?;
         self.h_prev.copy_from_slice(state.tyre_forces);
