@@ -635,7 +635,7 @@ fn separating_damped_traffic_backward_over_the_mirrored_girder_equals_forward() 
         sa.step().unwrap();
         sb.step().unwrap();
         let (x, y) = (sa.state(), sb.state());
-        for i in 0..4 {
+        for (i, was) in was.iter_mut().enumerate() {
             worst = worst.max((x.tyre_forces[i] - y.tyre_forces[i]).abs());
             peak = peak.max(x.tyre_forces[i].abs());
             assert_eq!(
@@ -644,8 +644,8 @@ fn separating_damped_traffic_backward_over_the_mirrored_girder_equals_forward() 
                 x.time
             );
             assert!((x.tyre_air_time[i] - y.tyre_air_time[i]).abs() < 1e-9);
-            flights += usize::from(x.tyre_airborne[i] && !was[i]);
-            was[i] = x.tyre_airborne[i];
+            flights += usize::from(x.tyre_airborne[i] && !*was);
+            *was = x.tyre_airborne[i];
         }
     }
     assert!(
