@@ -237,8 +237,9 @@ impl FileDigests {
 
 /// The identity of a case: a hash of its scenario's RON text, of the content (not the path) of
 /// every file it refers to (a vehicle description, each of its traffic's, `hog_csv`,
-/// `profile_csv`, a modal file) and of [`NUMERICS_VERSION`]. Editing a vehicle file, or a solver that computes differently, gives
-/// new identities, so a resumed sweep never keeps rows computed with what no longer holds.
+/// `profile_csv`, a modal file) and of [`NUMERICS_VERSION`]. Editing a vehicle file, or a
+/// solver that computes differently, gives new identities, so a resumed sweep never keeps rows
+/// computed with what no longer holds.
 pub fn case_identity(s: &Scenario, files: &mut FileDigests) -> Result<String, StudyError> {
     let mut text = format!("numerics {NUMERICS_VERSION}\n{}", s.to_ron());
     if crate::vehicle::is_file(&s.vehicle) {
