@@ -8,12 +8,13 @@ use std::f64::consts::PI;
 
 use kane_core::numeric::{LinearVehicle, Tyre};
 use nalgebra::DMatrix;
-use vbi_solver::bridge::profile::{IsoClass, RoadProfile, Table};
+use vbi_solver::bridge::profile::{Hog, IsoClass, RoadProfile, Table};
 use vbi_solver::bridge::span::{Damping, Span};
 use vbi_solver::bridge::viaduct::Viaduct;
 use vbi_solver::crossing::coupling::{Contact, CoupledSystem};
 use vbi_solver::crossing::integrate::{DenseStepper, FastStepper, Newmark, Stepper};
 use vbi_solver::crossing::scenario::Scenario;
+use vbi_solver::crossing::traffic::{Direction, Motion};
 
 /// The right-hand side `s' = f(t, s)` of a first-order system, written into its last argument.
 type Rhs<'a> = &'a dyn Fn(f64, &[f64], &mut [f64]);
@@ -546,5 +547,223 @@ fn block_slopes_are_the_derivatives_of_the_shapes() {
                 );
             }
         }
+    }
+}
+
+/// A cosine bump 50 mm high over 1.2 m centred on `x_c`, sampled every 0.1 mm.
+fn bump_at(x_c: f64) -> Table {
+    let (x, y): (Vec<f64>, Vec<f64>) = (0..=12000)
+        .map(|k| {
+            let s = k as f64 * 1e-4;
+            (x_c - 0.6 + s, 0.025 * (1.0 - (2.0 * PI * s / 1.2).cos()))
+        })
+        .unzip();
+    Table::new(x, y).unwrap()
+}
+
+/// Traffic with separating, damped tyres over a continuous girder and its mirror image: a
+/// half car driving forward from the approach and another (other tyre damping) driving
+/// backward from a standing start on the deck, thrown off a bump over an interior support
+/// (a support and an element boundary of the sampled shapes). The mirrored run (every
+/// direction reversed, spans, bump and starts mirrored) must give each tyre the same force,
+/// flight and time in the air at every step: the convective term `c_i v_i N'_i.eta` changes
+/// sign with both the velocity and the mirrored slope, so any sign slip in one direction
+/// shows here.
+#[test]
+fn separating_damped_traffic_backward_over_the_mirrored_girder_equals_forward() {
+    let props = [
+        (12.0, 8000.0, 4.0e9),
+        (9.0, 7000.0, 3.0e9),
+        (15.0, 9000.0, 6.0e9),
+    ];
+    let girder = |p: &[(f64, f64, f64)]| -> Vec<Span> {
+        p.iter()
+            .map(|&(l, mu, ei)| Span {
+                length_m: l,
+                mass_per_length: mu,
+                flexural_rigidity: ei,
+                modes: 3,
+                damping: Damping::Ratio(0.02),
+            })
+            .collect()
+    };
+    let length: f64 = props.iter().map(|p| p.0).sum();
+    let mirrored: Vec<_> = props.iter().rev().copied().collect();
+    let motion = |start: f64, speed: f64, direction: Direction| Motion {
+        start,
+        speed,
+        accel: 0.0,
+        direction,
+    };
+    let system = |p: &[(f64, f64, f64)], support: f64, dirs: [Direction; 2], starts: [f64; 2]| {
+        let v = Viaduct::continuous(&girder(p), 8, 6.0, 6.0).unwrap();
+        let road = RoadProfile::new(&v, Hog::None, None)
+            .unwrap()
+            .with_extra(bump_at(support));
+        CoupledSystem::with_traffic(
+            vec![
+                (common::half_car(2.0e4), motion(starts[0], 20.0, dirs[0])),
+                (common::half_car(5.0e3), motion(starts[1], 15.0, dirs[1])),
+            ],
+            v,
+            road,
+            6.0,
+        )
+        .unwrap()
+        .with_contact(Contact::Separating)
+    };
+    use Direction::{Backward, Forward};
+    // No tyre on a node of the bump's table at a step's end (the road's rate, piecewise
+    // constant there, would take either side), nor on a support (where the road is smooth, but
+    // the step ends on a joint of both runs).
+    let (bump, start) = (12.000_05, 30.3);
+    let a = system(&props, bump, [Forward, Backward], [-6.0, start]);
+    let b = system(
+        &mirrored,
+        length - bump,
+        [Backward, Forward],
+        [length + 6.0, length - start],
+    );
+    let dt = 5.0e-4;
+    let mut sa = FastStepper::new(&a, Newmark::default(), dt).unwrap();
+    let mut sb = FastStepper::new(&b, Newmark::default(), dt).unwrap();
+    let steps = (a.duration() / dt).ceil() as usize;
+    assert_eq!(steps, (b.duration() / dt).ceil() as usize);
+    let (mut worst, mut peak, mut flights) = (0.0f64, 0.0f64, 0);
+    let mut was = [false; 4];
+    for _ in 0..steps {
+        sa.step().unwrap();
+        sb.step().unwrap();
+        let (x, y) = (sa.state(), sb.state());
+        for (i, was) in was.iter_mut().enumerate() {
+            worst = worst.max((x.tyre_forces[i] - y.tyre_forces[i]).abs());
+            peak = peak.max(x.tyre_forces[i].abs());
+            assert_eq!(
+                x.tyre_airborne[i], y.tyre_airborne[i],
+                "tyre {i} at {}",
+                x.time
+            );
+            assert!((x.tyre_air_time[i] - y.tyre_air_time[i]).abs() < 1e-9);
+            flights += usize::from(x.tyre_airborne[i] && !*was);
+            *was = x.tyre_airborne[i];
+        }
+    }
+    assert!(
+        flights >= 2,
+        "the bump must throw tyres off: {flights} flights"
+    );
+    // The same equations on mirrored girders: eigenvectors and phases differ in their last
+    // bits (as in the traffic's mirror test): 1e-11 of the peak force measured.
+    assert!(worst < 1e-9 * peak, "{worst:e} of {peak:e}");
+}
+
+/// Vehicles interact only through the deck: with separating tyres, a damped quarter car thrown
+/// off a bump on the approach (it leaves and lands there, [`bounce`]) while a half car that
+/// started on the deck crosses it must fly as it does alone, and the half car must be loaded
+/// as it is alone, until the quarter car reaches the bridge. The quarter car's flight is
+/// its own bit for bit; the half car's forces move by 2.5e-5 N of 1.1e5 N (measured): a
+/// tyre's event splits the step of the whole system, so the half car takes two Newmark
+/// sub-steps there instead of one (a truncation-level change, not a coupling).
+#[test]
+fn a_tyre_flying_on_the_approach_leaves_the_traffic_on_the_deck_as_it_is_alone() {
+    let ct = 3.0e3;
+    let span = common::paper_span(5, 0.02);
+    let v = Viaduct::uniform(&span, 2, -X0, 10.0).unwrap();
+    let road = RoadProfile::smooth(&v).with_extra(bump_at(-19.4));
+    let quarter = (bouncing_quarter_car(ct), Motion::constant(X0, VQ));
+    let half = (
+        common::half_car(2.0e4),
+        Motion {
+            start: 5.0,
+            speed: 15.0,
+            accel: 0.0,
+            direction: Direction::Forward,
+        },
+    );
+    let system = |vehicles| {
+        CoupledSystem::with_traffic(vehicles, v.clone(), road.clone(), 10.0)
+            .unwrap()
+            .with_contact(Contact::Separating)
+    };
+    let both = system(vec![half.clone(), quarter.clone()]);
+    let (half_alone, quarter_alone) = (system(vec![half]), system(vec![quarter]));
+    let dt = 5.0e-4;
+    let mut s = FastStepper::new(&both, Newmark::default(), dt).unwrap();
+    let mut h = FastStepper::new(&half_alone, Newmark::default(), dt).unwrap();
+    let mut q = FastStepper::new(&quarter_alone, Newmark::default(), dt).unwrap();
+    // The quarter car reaches the bridge at -X0 / VQ = 1.5 s.
+    let (mut worst, mut peak, mut flew) = (0.0f64, 0.0f64, false);
+    for _ in 0..(1.45 / dt) as usize {
+        s.step().unwrap();
+        h.step().unwrap();
+        q.step().unwrap();
+        let (s, h, q) = (s.state(), h.state(), q.state());
+        let alone = [h.tyre_forces[0], h.tyre_forces[1], q.tyre_forces[0]];
+        for (a, b) in s.tyre_forces.iter().zip(alone) {
+            worst = worst.max((a - b).abs());
+            peak = peak.max(b.abs());
+        }
+        assert_eq!(s.tyre_airborne[2], q.tyre_airborne[0], "at {}", s.time);
+        assert_eq!(s.tyre_air_time[2], q.tyre_air_time[0]);
+        flew |= q.tyre_airborne[0];
+        assert!(h.tyre_block[0] != vbi_solver::crossing::integrate::OFF_BRIDGE);
+    }
+    assert!(flew, "the bump must throw the quarter car off");
+    assert!(worst <= 1e-9 * peak, "{worst:e} of {peak:e}");
+}
+
+/// A stepper continued from another while a tyre is in the air (how a sweep over the number
+/// of spans branches its shorter viaducts off the longest with separating tyres,
+/// `prefix_viaducts`) goes on as the other does, bit for bit, also when the tyre lands in the
+/// first step after the branch. (`set_state`, which takes the tyre forces for the contact
+/// indicators, put that landing at the step's start: 17.6 us less in the air.)
+#[test]
+fn a_stepper_continued_with_a_tyre_in_the_air_goes_on_as_the_original() {
+    let s = Scenario {
+        vehicle: "rigid-2".into(),
+        spans: 2,
+        speed_kmh: 120.0,
+        roughness: Some(IsoClass::H),
+        contact: Contact::Separating,
+        ..Scenario::default()
+    };
+    let sys = s.system().unwrap();
+    let dt = 2.0e-4;
+    // The step in which a tyre first lands (after a flight of some steps).
+    let mut probe = FastStepper::new(&sys, Newmark::default(), dt).unwrap();
+    let (mut n, mut was) = (0usize, false);
+    loop {
+        probe.step().unwrap();
+        n += 1;
+        let air = probe.state().tyre_airborne[0];
+        if was && !air {
+            break;
+        }
+        was = air;
+    }
+    // Branched at the start of that step, and at the start of the one before.
+    for back in [1, 2] {
+        check_branch(&sys, dt, n - back);
+    }
+}
+
+fn check_branch(sys: &CoupledSystem, dt: f64, at: usize) {
+    let mut main = FastStepper::new(sys, Newmark::default(), dt).unwrap();
+    for _ in 0..at {
+        main.step().unwrap();
+    }
+    assert!(main.state().tyre_airborne[0]);
+    let mut branch = FastStepper::new(sys, Newmark::default(), dt).unwrap();
+    branch.continue_from(&main).unwrap();
+    for _ in 0..2000 {
+        main.step().unwrap();
+        branch.step().unwrap();
+        let (a, b) = (main.state(), branch.state());
+        assert_eq!(
+            a.tyre_forces, b.tyre_forces,
+            "branched at step {at}, at {} s",
+            a.time
+        );
+        assert_eq!(a.tyre_air_time, b.tyre_air_time, "branched at step {at}");
     }
 }
