@@ -13,7 +13,7 @@ use vbi_solver::bridge::span::{Damping, Span};
 use vbi_solver::bridge::viaduct::Viaduct;
 use vbi_solver::crossing::coupling::{Contact, CoupledSystem};
 use vbi_solver::crossing::integrate::{DenseStepper, FastStepper, Newmark, Stepper};
-use vbi_solver::crossing::scenario::Scenario;
+use vbi_solver::crossing::scenario::{Scenario, UNLOADED_DAF};
 use vbi_solver::crossing::traffic::{Direction, Motion};
 
 /// The right-hand side `s' = f(t, s)` of a first-order system, written into its last argument.
@@ -766,4 +766,36 @@ fn check_branch(sys: &CoupledSystem, dt: f64, at: usize) {
         );
         assert_eq!(a.tyre_air_time, b.tyre_air_time, "branched at step {at}");
     }
+}
+
+#[test]
+fn a_span_the_truck_flies_over_is_flagged_and_one_it_lands_on_is_not() {
+    // The rigid truck on class H at 130 km/h over two 16 m spans (seed 2): thrown off the
+    // road on span 1, its tyres are in the air for 0.8 s (29 m at 36 m/s), over all of span 2,
+    // whose midspan then sees almost none of its weight (DAF 1e-3). That number measures a
+    // flight, so it carries a warning naming the span; span 1, where it lands (DAF 2.8), does
+    // not, nor does a glued or smooth run.
+    let run = Scenario {
+        vehicle: "rigid-2".into(),
+        spans: 2,
+        span_length_m: 16.0,
+        speed_kmh: 130.0,
+        roughness: Some(IsoClass::H),
+        seed: 2,
+        contact: Contact::Separating,
+        ..Scenario::default()
+    }
+    .run(false)
+    .unwrap();
+    let daf: Vec<f64> = run.crossing.span_results.iter().map(|r| r.daf).collect();
+    assert!(daf[1] < UNLOADED_DAF && daf[0] > 1.0, "{daf:?}");
+    let flagged: Vec<&str> = run
+        .warnings
+        .iter()
+        .filter(|w| w.message.contains("in the air"))
+        .map(|w| w.subject.as_str())
+        .collect();
+    assert_eq!(flagged, ["span 2"], "{:?}", run.warnings);
+    let default = Scenario::default().run(false).unwrap();
+    assert!(default.warnings.is_empty(), "{:?}", default.warnings);
 }

@@ -32,6 +32,7 @@ mod validate;
 
 pub use run::{
     MAX_STEP_HALVINGS, RUN_SCHEMA, RunError, STEP_CHECK_TOLERANCE, ScenarioRun, StepCheck,
+    UNLOADED_DAF,
 };
 pub use validate::{
     FLEXURAL_RIGIDITY_NM2, GIRDER_COUNT, GIRDER_SPACING_M, LANE_OFFSET_M, MASS_PER_LENGTH_KG_M,

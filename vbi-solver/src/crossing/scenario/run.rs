@@ -23,6 +23,11 @@ use crate::crossing::traffic::Direction;
 use crate::vehicle;
 use crate::warning::Warning;
 
+/// A span DAF below this, with tyres that left the road, is flagged: a vehicle on its wheels
+/// loads a span with at least half its static response (dynamic tyre forces that large and
+/// that long leave the tyres in the air).
+pub const UNLOADED_DAF: f64 = 0.5;
+
 /// Why a scenario's run ([`Scenario::run`]) failed: bad input, the integration, or the
 /// observer that takes its time history.
 #[derive(Debug, thiserror::Error)]
@@ -330,6 +335,28 @@ impl Scenario {
                     "no vehicle loads it (the traffic stops before it or starts beyond it): \
                      it has no static response, so its DAF is not defined",
                 ));
+            }
+        }
+        // Separating tyres: a span crossed by a vehicle in the air has a DAF that measures a
+        // flight, not a vehicle on its wheels.
+        let longest_flight = crossing
+            .tyres
+            .iter()
+            .filter_map(|t| t.time_in_air_s)
+            .fold(0.0, f64::max);
+        if longest_flight > 0.0 {
+            for r in &crossing.span_results {
+                if r.daf < UNLOADED_DAF {
+                    warnings.push(Warning::new(
+                        format!("span {}", r.index),
+                        format!(
+                            "DAF {}: less than {} of the static response, because the tyres                              were in the air (up to {} s) while the vehicle crossed it; the DAF                              of a vehicle in flight, not one on its wheels",
+                            Sig(r.daf),
+                            Sig(UNLOADED_DAF),
+                            Sig(longest_flight)
+                        ),
+                    ));
+                }
             }
         }
         for (i, t) in crossing
