@@ -476,13 +476,7 @@ pub fn prefix_viaducts(
             let sys_n = sn.couple(vehicle.clone())?;
             let probes_n = MidspanProbes::new(&sys_n, opts.static_method);
             let mut st = FastStepper::new(&sys_n, opts.newmark, dt)?;
-            if sys.contact == crate::crossing::coupling::Contact::Linear {
-                st.set_state(&main.state())?;
-            } else {
-                // A separating tyre's contact indicator is not its force (in the air the force
-                // is zero): the branch takes the main run's indicators, and phases, whole.
-                st.continue_from(&main)?;
-            }
+            st.set_state(&main.state())?;
             let mut pk = peaks[..n].to_vec();
             let steps_n = (sys_n.duration() / dt).ceil() as usize;
             for _ in j + 1..=steps_n {

@@ -430,13 +430,11 @@ impl<'s> FastStepper<'s> {
     /// whose first spans equal this system's (e.g. a longer viaduct, before any tyre has left
     /// the spans this system has): time, step, vehicle and modal displacements, velocities,
     /// accelerations, tyre forces and span activity are copied; the tyre phases are recomputed
-    /// exactly at the next step. Used by `batch::prefix_viaducts` for glued tyres: a
-    /// separating tyre's contact indicator is taken as its force (zero in the air), which
-    /// would put an event in the next step at its start; [`FastStepper::continue_from`]
-    /// carries the indicators.
+    /// exactly at the next step; the tyres' contact indicators are the state's. Used by
+    /// `batch::prefix_viaducts`.
     pub fn set_state(&mut self, state: &State<'_>) -> Result<(), IntegrationError> {
         self.st.set(state)?;
-        self.h_prev.copy_from_slice(state.tyre_forces);
+        self.h_prev.copy_from_slice(state.tyre_contact);
         self.tspan.fill(OFF_BRIDGE);
         self.forget_lanes();
         Ok(())
@@ -765,7 +763,17 @@ impl Stepper for FastStepper<'_> {
     }
 
     fn state(&self) -> State<'_> {
-        self.st.state()
+        // The indicators are kept only when tyres may leave the road; glued, they are the
+        // forces (the common state's).
+        let st = self.st.state();
+        State {
+            tyre_contact: if self.separating {
+                &self.h_prev
+            } else {
+                st.tyre_contact
+            },
+            ..st
+        }
     }
 
     /// One step. With [`Contact::Separating`] the step is checked for a tyre whose contact

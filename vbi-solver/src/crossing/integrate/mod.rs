@@ -411,6 +411,10 @@ pub struct State<'a> {
     /// Per tyre, the time it has spent in the air since the start, s (the instants it left
     /// and landed located inside their steps).
     pub tyre_air_time: &'a [f64],
+    /// Per tyre, its contact indicator `min(W + k d, W + k d + c d')` ([`Contact::Separating`]:
+    /// negative in the air, where the force is zero; the tyre force itself otherwise), so that
+    /// a stepper set to this state sees a tyre leave or land where it would have.
+    pub tyre_contact: &'a [f64],
 }
 
 /// Marker in [`State::tyre_span`] for a tyre off the bridge.
@@ -553,6 +557,7 @@ impl Common {
             block_active: &self.active,
             tyre_airborne: &self.airborne,
             tyre_air_time: &self.air_time,
+            tyre_contact: &self.force,
         }
     }
 
