@@ -11,6 +11,7 @@ mod daf;
 mod fast_vs_dense;
 mod history;
 mod load_sharing;
+mod lockstep;
 mod scenario;
 mod sections;
 mod sprung_mass;

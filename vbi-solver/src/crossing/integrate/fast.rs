@@ -47,11 +47,14 @@ use nalgebra::DMatrix;
 
 use super::cholesky;
 use super::contact;
+
+mod lockstep;
 use super::lanes::{LANES, add_combination, padded, sine_series, sub_products};
 use super::{Common, Consts, IntegrationError, Newmark, OFF_BRIDGE, State, Stepper};
 use crate::bridge::block::{BlockShape, Hermite, ModalBlock, SampledModes};
 use crate::crossing::coupling::{Contact, CoupledSystem};
 use crate::crossing::traffic::{Direction, Motion};
+pub use lockstep::{Lockstep, MAX_TYRES as LOCKSTEP_MAX_TYRES, WIDTH as LOCKSTEP_WIDTH};
 
 /// Marker of a coupling row that is not a unit vector.
 const DENSE: usize = usize::MAX;
@@ -469,6 +472,25 @@ impl<'s> FastStepper<'s> {
         self.retired.copy_from_slice(&from.retired[..spans]);
         self.forget_lanes();
         Ok(())
+    }
+
+    /// The Newmark constants of the predictor and corrector at the current step.
+    fn newmark_range(&self) -> NewmarkRange {
+        let Consts {
+            dt,
+            beta,
+            gamma,
+            a0,
+            a1,
+        } = self.st.c;
+        NewmarkRange {
+            dt,
+            cu: (0.5 - beta) * dt * dt,
+            cv: (1.0 - gamma) * dt,
+            a0,
+            a1,
+            gdt: gamma * dt,
+        }
     }
 
     /// Start the lanes afresh (their order is a function of the state: only the sort's work

@@ -39,7 +39,7 @@ mod fast;
 mod lanes;
 
 pub use dense::DenseStepper;
-pub use fast::FastStepper;
+pub use fast::{FastStepper, LOCKSTEP_MAX_TYRES, LOCKSTEP_WIDTH, Lockstep};
 
 use kane_core::digits::Sig;
 
