@@ -209,3 +209,59 @@ fn bdouble_15_spans_100kmh_sections(b: divan::Bencher) {
 fn bdouble_150_spans_100kmh_sections(b: divan::Bencher) {
     sections_run(b, 150);
 }
+
+/// Four B-double crossings of the 15 spans at 94, 96, 98 and 100 km/h, dt 1 ms, stepping
+/// only (no recording): one after the other by their own `FastStepper`s.
+#[divan::bench(sample_count = 10)]
+fn four_bdouble_15_spans_steps_alone(b: divan::Bencher) {
+    let systems: Vec<CoupledSystem> = [94.0, 96.0, 98.0, 100.0]
+        .map(|v| system("b-double", 15, v))
+        .into();
+    b.bench(|| {
+        let mut s = 0.0;
+        for sys in &systems {
+            let mut st = FastStepper::new(sys, Newmark::default(), 1.0e-3).unwrap();
+            for _ in 0..(sys.duration() / 1.0e-3).ceil() as usize {
+                st.step().unwrap();
+            }
+            s += st.state().u[0];
+        }
+        s
+    });
+}
+
+/// The same four crossings stepped together in the lanes of a `Lockstep` (bit for bit the
+/// same states).
+#[divan::bench(sample_count = 10)]
+fn four_bdouble_15_spans_steps_lockstep(b: divan::Bencher) {
+    use vbi_solver::crossing::integrate::Lockstep;
+    let systems: Vec<CoupledSystem> = [94.0, 96.0, 98.0, 100.0]
+        .map(|v| system("b-double", 15, v))
+        .into();
+    b.bench(|| {
+        let steppers: Vec<FastStepper<'_>> = systems
+            .iter()
+            .map(|sys| FastStepper::new(sys, Newmark::default(), 1.0e-3).unwrap())
+            .collect();
+        let ends: Vec<usize> = systems
+            .iter()
+            .map(|sys| (sys.duration() / 1.0e-3).ceil() as usize)
+            .collect();
+        let mut lock = Lockstep::like(&steppers[0]).unwrap();
+        for (l, st) in steppers.into_iter().enumerate() {
+            lock.load(l, st);
+        }
+        let mut s = 0.0;
+        while !lock.is_empty() {
+            for r in lock.step() {
+                r.unwrap();
+            }
+            for (l, &end) in ends.iter().enumerate() {
+                if lock.lane(l).is_some_and(|f| f.state().step == end) {
+                    s += lock.take(l).unwrap().state().u[0];
+                }
+            }
+        }
+        s
+    });
+}

@@ -26,7 +26,7 @@ use crate::crossing::coupling::CoupledSystem;
 pub use crate::crossing::history::{History, Midspan};
 use crate::crossing::history::{Layout, Observer, PROGRESS_EVERY, Sample, Unobserved};
 use crate::crossing::integrate::{
-    FastStepper, IntegrationError, Newmark, State, Stepper, default_dt,
+    FastStepper, IntegrationError, LOCKSTEP_WIDTH, Lockstep, Newmark, State, Stepper, default_dt,
 };
 use crate::crossing::static_search::{self, golden};
 use crate::crossing::torsion::{SpanTorsion, TorsionPeaks, TwistProbes};
@@ -626,6 +626,107 @@ pub fn cross(sys: &CoupledSystem, opts: &CrossingOptions) -> Result<Crossing, In
     run(sys, &mut stepper, opts)
 }
 
+/// Crossings of several systems: those a [`Lockstep`] lane takes
+/// ([`FastStepper::lockstep_ready`]) stepped together, [`LOCKSTEP_WIDTH`] at a time, the others
+/// one at a time as [`cross`] runs them; the results in the order of `cases`. A lane is its
+/// own crossing's `FastStepper` and records it as [`cross`] does, so every result is bit for bit
+/// the one [`cross`] gives (the test `lockstep_crossings_are_the_crossings_run_alone`), and
+/// does not depend on which crossings share the lanes.
+pub fn cross_lockstep(
+    cases: &[(&CoupledSystem, &CrossingOptions)],
+) -> Vec<Result<Crossing, IntegrationError>> {
+    let mut out: Vec<Option<Result<Crossing, IntegrationError>>> =
+        (0..cases.len()).map(|_| None).collect();
+    let mut ready = Vec::new();
+    for (k, &(sys, opts)) in cases.iter().enumerate() {
+        let dt = opts.dt.unwrap_or_else(|| default_dt(sys));
+        match FastStepper::new(sys, opts.newmark, dt) {
+            Err(e) => out[k] = Some(Err(e)),
+            Ok(f) if !opts.history && f.lockstep_ready() => ready.push((k, f)),
+            Ok(mut f) => out[k] = Some(run(sys, &mut f, opts)),
+        }
+    }
+    // The first crossing waiting sets a lockstep's shape; those of its shape take its lanes.
+    while let Some((_, first)) = ready.first() {
+        let mut lock = Lockstep::like(first).expect("a ready stepper takes a lane");
+        let (mine, rest): (Vec<_>, Vec<_>) = ready.into_iter().partition(|(_, f)| lock.fits(f));
+        ready = rest;
+        run_lanes(&mut lock, mine, cases, &mut out);
+    }
+    out.into_iter()
+        .map(|r| r.expect("every case was crossed"))
+        .collect()
+}
+
+/// One crossing in a lane: its case, its recorder and the steps of its run.
+struct Lane<'a> {
+    case: usize,
+    rec: Recorder<'a>,
+    steps: usize,
+}
+
+/// Cross the `queue` in the lanes of `lock`, a crossing taking the lane the last one left.
+fn run_lanes<'s>(
+    lock: &mut Lockstep<'s>,
+    mut queue: Vec<(usize, FastStepper<'s>)>,
+    cases: &[(&'s CoupledSystem, &CrossingOptions)],
+    out: &mut [Option<Result<Crossing, IntegrationError>>],
+) {
+    // Without an observer that records, recording cannot fail.
+    let quiet = |r: Result<(), CrossError>| r.expect("an unobserved record");
+    let finish = |rec: Recorder<'_>, f: &FastStepper<'_>, case: usize, steps: usize| {
+        let (sys, opts) = cases[case];
+        let statics = span_statics(sys, opts.static_method);
+        Ok(rec.finish(&statics, f.dt(), steps, &f.state()))
+    };
+    queue.reverse();
+    let mut lanes: Vec<Option<Lane<'s>>> = (0..LOCKSTEP_WIDTH).map(|_| None).collect();
+    let mut to_retire = Vec::new();
+    loop {
+        for (l, lane) in lanes.iter_mut().enumerate() {
+            while lane.is_none() {
+                let Some((case, f)) = queue.pop() else { break };
+                let (sys, opts) = cases[case];
+                let mut rec = Recorder::new(sys, opts.static_method, false, None);
+                quiet(rec.record(&f.state(), &mut Unobserved));
+                let steps = (sys.duration() / f.dt()).ceil() as usize;
+                if f.state().step >= steps {
+                    out[case] = Some(finish(rec, &f, case, steps));
+                    continue;
+                }
+                lock.load(l, f);
+                *lane = Some(Lane { case, rec, steps });
+            }
+        }
+        if lock.is_empty() {
+            return;
+        }
+        let stepped = lock.step();
+        for (l, (slot, res)) in lanes.iter_mut().zip(stepped).enumerate() {
+            let Some(lane) = slot.as_mut() else { continue };
+            if let Err(e) = res {
+                out[lane.case] = Some(Err(e));
+                lock.take(l);
+                *slot = None;
+                continue;
+            }
+            let f = lock.lane_mut(l).expect("a lane with a crossing");
+            let st = f.state();
+            quiet(lane.rec.record(&st, &mut Unobserved));
+            lane.rec.to_retire(&st, &mut to_retire);
+            let done = st.step == lane.steps;
+            for b in to_retire.drain(..) {
+                f.retire_block(b);
+            }
+            if done {
+                let f = lock.take(l).expect("a lane with a crossing");
+                let lane = slot.take().expect("a lane with a crossing");
+                out[lane.case] = Some(finish(lane.rec, &f, lane.case, lane.steps));
+            }
+        }
+    }
+}
+
 /// [`cross`] watched by `obs` (histories streamed to it, progress), without in-memory
 /// histories whatever [`CrossingOptions::history`] says.
 pub fn cross_observed(
@@ -821,6 +922,194 @@ fn crosses_whole(sys: &CoupledSystem, k: usize) -> bool {
     }
 }
 
+/// What a run records at each instant, and when a span it has left is retired: the per-step
+/// part of [`drive`], shared with [`cross_lockstep`] so that a crossing stepped in a lane is
+/// recorded exactly as one stepped alone.
+struct Recorder<'a> {
+    sys: &'a CoupledSystem,
+    probes: MidspanProbes,
+    twist: Option<TwistProbes>,
+    pk: Peaks,
+    /// Whether every instant goes to an observer that records (histories: no retirement).
+    records: bool,
+    mid: Vec<Midspan>,
+    /// An inactive span (not reached, or retired) records zeros; without histories one record
+    /// of them is enough, so such a span costs nothing after its first.
+    zeros_recorded: Vec<bool>,
+    /// Per span, whether it is a block of its own (only those retire), and whether retired.
+    lone: Vec<bool>,
+    retired: Vec<bool>,
+}
+
+impl<'a> Recorder<'a> {
+    fn new(
+        sys: &'a CoupledSystem,
+        static_method: StaticMethod,
+        records: bool,
+        from: Option<Peaks>,
+    ) -> Recorder<'a> {
+        let ns = sys.viaduct.len();
+        let probes = MidspanProbes::new(sys, static_method);
+        let twist = TwistProbes::new(sys, static_method, sys.viaduct.deck_girders);
+        let pk = from.unwrap_or_else(|| Peaks {
+            torsion: twist.as_ref().map(TwistProbes::no_peaks),
+            ..Peaks::none(ns, sys.tyres())
+        });
+        let lone = (0..ns)
+            .map(|k| sys.viaduct.blocks[probes.block(k)].spans.len() == 1)
+            .collect();
+        Recorder {
+            sys,
+            probes,
+            twist,
+            pk,
+            records,
+            mid: vec![Midspan::default(); if records { ns } else { 0 }],
+            zeros_recorded: vec![false; ns],
+            lone,
+            retired: vec![false; ns],
+        }
+    }
+
+    /// Record the instant `st`: the midspan peaks of every span, the tyre force extremes, and
+    /// the sample for `obs` when it records.
+    fn record(&mut self, st: &State<'_>, obs: &mut dyn Observer) -> Result<(), CrossError> {
+        let (twist, pk) = (&self.twist, &mut self.pk);
+        let (max_m, max_y, max_a) = (&mut pk.moment, &mut pk.deflection, &mut pk.acceleration);
+        for k in 0..max_m.len() {
+            let r = if st.span_active[k] {
+                let r = self.probes.eval(k, st);
+                if let (Some(tp), Some(tk)) = (twist, &mut pk.torsion) {
+                    tp.record(k, st, r.moment, tk);
+                }
+                r
+            } else if !self.records && self.zeros_recorded[k] {
+                continue;
+            } else {
+                self.zeros_recorded[k] = true;
+                if let (Some(tp), Some(tk)) = (twist, &mut pk.torsion) {
+                    tp.record_rest(k, tk);
+                }
+                Midspan::default()
+            };
+            max_m[k] = max_m[k].max(r.moment);
+            max_y[k] = max_y[k].max(-r.deflection);
+            max_a[k] = max_a[k].max(r.acceleration.abs());
+            if self.records {
+                self.mid[k] = r;
+            }
+        }
+        // A few tyres: the extremes of their forces cost a compare each per step.
+        let (fmin, fmax) = (&mut pk.force_min, &mut pk.force_max);
+        for ((lo, hi), &f) in fmin.iter_mut().zip(fmax.iter_mut()).zip(st.tyre_forces) {
+            *lo = lo.min(f);
+            *hi = hi.max(f);
+        }
+        if self.records {
+            obs.sample(&Sample {
+                time: st.time,
+                midspan: &self.mid,
+                tyre_forces: st.tyre_forces,
+                vehicle: &st.u[..self.sys.vehicle_dofs()],
+                sections: &[],
+                state: Some(st),
+            })
+            .map_err(CrossError::History)?;
+        }
+        Ok(())
+    }
+
+    /// The blocks to retire after the instant `st` (checked every 16 steps, without
+    /// histories): a span the vehicle has left is retired once its free vibration can no
+    /// longer raise any recorded peak. With no load on it, the modal energy
+    /// (eta'^2 + w^2 eta^2)/2 does not grow (zeta >= 0), so |eta_j| <= A_j = sqrt(eta_j^2 +
+    /// (eta_j'/w_j)^2) for ever after, the moment is bounded by sum |m_j| A_j, the deflection
+    /// by sum |phi_j| A_j and the acceleration by sum |phi_j| w_j^2 (1 + 2 zeta_j) A_j. Only a
+    /// block of one span retires (a block over several is loaded to the end).
+    fn to_retire(&mut self, st: &State<'_>, out: &mut Vec<usize>) {
+        if self.records || !st.step.is_multiple_of(16) {
+            return;
+        }
+        let sys = self.sys;
+        for k in 0..self.retired.len() {
+            if self.retired[k] || !self.lone[k] || !st.span_active[k] {
+                continue;
+            }
+            let (a, b) = (sys.viaduct.supports[k], sys.viaduct.supports[k + 1]);
+            if !sys
+                .traffic
+                .members
+                .iter()
+                .all(|m| m.done_with(a, b, st.time))
+            {
+                continue;
+            }
+            let (mb, yb, ab) = self.probes.free_bounds(k, st);
+            let settled = match (&self.twist, &self.pk.torsion) {
+                (Some(tp), Some(tk)) => tp.settled(k, st, mb, tk),
+                _ => true,
+            };
+            let pk = &self.pk;
+            if mb < pk.moment[k] && yb < pk.deflection[k] && ab < pk.acceleration[k] && settled {
+                self.retired[k] = true;
+                out.push(self.probes.block(k));
+            }
+        }
+    }
+
+    /// The crossing's result, from the peaks recorded, the spans' static peaks `statics`, and
+    /// the final state `end` (the tyres' time in the air).
+    fn finish(self, statics: &[(f64, f64)], dt: f64, steps: usize, end: &State<'_>) -> Crossing {
+        let sys = self.sys;
+        let pk = &self.pk;
+        let (max_m, max_y, max_a) = (&pk.moment, &pk.deflection, &pk.acceleration);
+        let spans = (0..max_m.len())
+            .map(|k| {
+                let (ms, ys) = statics[k];
+                SpanResult {
+                    index: k + 1,
+                    daf: max_m[k] / ms,
+                    daf_deflection: max_y[k] / ys,
+                    max_total_moment_nm: max_m[k],
+                    max_static_moment_nm: ms,
+                    max_total_deflection_m: max_y[k],
+                    max_static_deflection_m: ys,
+                    max_abs_acceleration: max_a[k],
+                }
+            })
+            .collect();
+        let separating = sys.contact == crate::crossing::coupling::Contact::Separating;
+        let tyres = sys
+            .vehicle
+            .tyres
+            .iter()
+            .enumerate()
+            .map(|(i, c)| TyreForces {
+                vehicle: sys.traffic.member_of(i).name.clone(),
+                vehicle_index: (sys.traffic.len() > 1).then(|| sys.traffic.tyre_member[i] + 1),
+                axle: c.axle.clone(),
+                static_load_n: c.static_load_n,
+                min_force_n: pk.force_min[i],
+                max_force_n: pk.force_max[i],
+                lift_off: !separating && pk.force_min[i] < 0.0,
+                time_in_air_s: separating.then(|| end.tyre_air_time[i]),
+            })
+            .collect();
+        let torsion = match (&self.twist, &pk.torsion) {
+            (Some(tp), Some(tk)) => tp.results(sys, tk),
+            _ => Vec::new(),
+        };
+        Crossing {
+            span_results: spans,
+            dt,
+            steps,
+            tyres,
+            torsion,
+            history: None,
+        }
+    }
+}
+
 fn drive<S: Stepper + ?Sized>(
     sys: &CoupledSystem,
     stepper: &mut S,
@@ -831,16 +1120,9 @@ fn drive<S: Stepper + ?Sized>(
     let dt = stepper.dt();
     let steps = (sys.duration() / dt).ceil() as usize;
     let ns = sys.viaduct.len();
-    let nt = sys.tyres();
-    let nv = sys.vehicle_dofs();
-    let probes = MidspanProbes::new(sys, static_method);
-    let twist = TwistProbes::new(sys, static_method, sys.viaduct.deck_girders);
     let continued = share.from.is_some();
-    let mut pk = share.from.take().unwrap_or_else(|| Peaks {
-        torsion: twist.as_ref().map(TwistProbes::no_peaks),
-        ..Peaks::none(ns, nt)
-    });
     let records = obs.records();
+    let mut rec = Recorder::new(sys, static_method, records, share.from.take());
     if records {
         obs.begin(&Layout {
             spans: ns,
@@ -852,111 +1134,27 @@ fn drive<S: Stepper + ?Sized>(
         })
         .map_err(CrossError::History)?;
     }
-    let mut mid = vec![Midspan::default(); if records { ns } else { 0 }];
-    // An inactive span (not reached, or retired) records zeros; without histories one record
-    // of them is enough, so such a span costs nothing after its first.
-    let mut zeros_recorded = vec![false; ns];
-    let mut record =
-        |st: &State<'_>, pk: &mut Peaks, obs: &mut dyn Observer| -> Result<(), CrossError> {
-            let (max_m, max_y, max_a) = (&mut pk.moment, &mut pk.deflection, &mut pk.acceleration);
-            for k in 0..ns {
-                let r = if st.span_active[k] {
-                    let r = probes.eval(k, st);
-                    if let (Some(tp), Some(tk)) = (&twist, &mut pk.torsion) {
-                        tp.record(k, st, r.moment, tk);
-                    }
-                    r
-                } else if !records && zeros_recorded[k] {
-                    continue;
-                } else {
-                    zeros_recorded[k] = true;
-                    if let (Some(tp), Some(tk)) = (&twist, &mut pk.torsion) {
-                        tp.record_rest(k, tk);
-                    }
-                    Midspan::default()
-                };
-                max_m[k] = max_m[k].max(r.moment);
-                max_y[k] = max_y[k].max(-r.deflection);
-                max_a[k] = max_a[k].max(r.acceleration.abs());
-                if records {
-                    mid[k] = r;
-                }
-            }
-            // A few tyres: the extremes of their forces cost a compare each per step.
-            let (fmin, fmax) = (&mut pk.force_min, &mut pk.force_max);
-            for ((lo, hi), &f) in fmin.iter_mut().zip(fmax.iter_mut()).zip(st.tyre_forces) {
-                *lo = lo.min(f);
-                *hi = hi.max(f);
-            }
-            if records {
-                obs.sample(&Sample {
-                    time: st.time,
-                    midspan: &mid,
-                    tyre_forces: st.tyre_forces,
-                    vehicle: &st.u[..nv],
-                    sections: &[],
-                    state: Some(st),
-                })
-                .map_err(CrossError::History)?;
-            }
-            Ok(())
-        };
     // A continued run starts from a state the other run recorded.
     if !continued {
-        record(&stepper.state(), &mut pk, obs)?;
+        rec.record(&stepper.state(), obs)?;
     }
-    // Without histories, a span the vehicle has left is retired once its free vibration can no
-    // longer raise any recorded peak: with no load on it, the modal energy
-    // (eta'^2 + w^2 eta^2)/2 does not grow (zeta >= 0), so |eta_j| <= A_j = sqrt(eta_j^2 +
-    // (eta_j'/w_j)^2) for ever after, the moment is bounded by sum |m_j| A_j, the deflection by
-    // sum |phi_j| A_j and the acceleration by sum |phi_j| w_j^2 (1 + 2 zeta_j) A_j.
-    // Only a block of one span retires (a block over several is loaded to the end).
-    let retire = !records;
-    let lone: Vec<bool> = (0..ns)
-        .map(|k| sys.viaduct.blocks[probes.block(k)].spans.len() == 1)
-        .collect();
-    let mut retired = vec![false; ns];
+    // Without histories, spans the vehicle has left retire (`Recorder::to_retire`).
     let mut to_retire = Vec::with_capacity(ns);
     for n in stepper.state().step..steps {
         stepper.step()?;
         let st = stepper.state();
-        record(&st, &mut pk, obs)?;
+        rec.record(&st, obs)?;
         if n % PROGRESS_EVERY == 0 {
             obs.progress(n, steps);
         }
-        if retire && st.step.is_multiple_of(16) {
-            for k in 0..ns {
-                if retired[k] || !lone[k] || !st.span_active[k] {
-                    continue;
-                }
-                let (a, b) = (sys.viaduct.supports[k], sys.viaduct.supports[k + 1]);
-                if !sys
-                    .traffic
-                    .members
-                    .iter()
-                    .all(|m| m.done_with(a, b, st.time))
-                {
-                    continue;
-                }
-                let (mb, yb, ab) = probes.free_bounds(k, &st);
-                let settled = match (&twist, &pk.torsion) {
-                    (Some(tp), Some(tk)) => tp.settled(k, &st, mb, tk),
-                    _ => true,
-                };
-                if mb < pk.moment[k] && yb < pk.deflection[k] && ab < pk.acceleration[k] && settled
-                {
-                    retired[k] = true;
-                    to_retire.push(k);
-                }
-            }
-            for k in to_retire.drain(..) {
-                stepper.retire_block(probes.block(k));
-            }
+        rec.to_retire(&st, &mut to_retire);
+        for b in to_retire.drain(..) {
+            stepper.retire_block(b);
         }
         if let Some((at, fork)) = &mut share.fork
             && n + 1 == *at
         {
-            fork(stepper, &pk);
+            fork(stepper, &rec.pk);
         }
     }
     obs.progress(steps, steps);
@@ -964,50 +1162,5 @@ fn drive<S: Stepper + ?Sized>(
         Some(s) => s.get()[..ns].to_vec(),
         None => span_statics(sys, static_method),
     };
-    let (max_m, max_y, max_a) = (&pk.moment, &pk.deflection, &pk.acceleration);
-    let spans = (0..ns)
-        .map(|k| {
-            let (ms, ys) = statics[k];
-            SpanResult {
-                index: k + 1,
-                daf: max_m[k] / ms,
-                daf_deflection: max_y[k] / ys,
-                max_total_moment_nm: max_m[k],
-                max_static_moment_nm: ms,
-                max_total_deflection_m: max_y[k],
-                max_static_deflection_m: ys,
-                max_abs_acceleration: max_a[k],
-            }
-        })
-        .collect();
-    let separating = sys.contact == crate::crossing::coupling::Contact::Separating;
-    let air = stepper.state().tyre_air_time.to_vec();
-    let tyres = sys
-        .vehicle
-        .tyres
-        .iter()
-        .enumerate()
-        .map(|(i, c)| TyreForces {
-            vehicle: sys.traffic.member_of(i).name.clone(),
-            vehicle_index: (sys.traffic.len() > 1).then(|| sys.traffic.tyre_member[i] + 1),
-            axle: c.axle.clone(),
-            static_load_n: c.static_load_n,
-            min_force_n: pk.force_min[i],
-            max_force_n: pk.force_max[i],
-            lift_off: !separating && pk.force_min[i] < 0.0,
-            time_in_air_s: separating.then(|| air[i]),
-        })
-        .collect();
-    let torsion = match (&twist, &pk.torsion) {
-        (Some(tp), Some(tk)) => tp.results(sys, tk),
-        _ => Vec::new(),
-    };
-    Ok(Crossing {
-        span_results: spans,
-        dt,
-        steps,
-        tyres,
-        torsion,
-        history: None,
-    })
+    Ok(rec.finish(&statics, dt, steps, &stepper.state()))
 }

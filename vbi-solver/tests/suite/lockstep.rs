@@ -150,3 +150,63 @@ fn only_crossings_of_the_lanes_form_take_a_lane() {
     let g = FastStepper::new(&other, Newmark::default(), 1e-3).unwrap();
     assert!(g.lockstep_ready() && !lock.fits(&g));
 }
+
+#[test]
+fn lockstep_crossings_are_the_crossings_run_alone() {
+    // Seven crossings of two shapes (the B-double's and SA5's lanes), with one that takes no
+    // lane (unequal spans) and one with histories: each result, spans and tyres, must be the
+    // one `cross` gives alone, to the bit (`==` on every number), in the order given.
+    use vbi_solver::crossing::response::{CrossingOptions, cross, cross_lockstep};
+    let sa5 = |kmh: f64| {
+        let v = Viaduct::new(&vec![common::paper_span(10, 0.02); 2], 8.0, 5.0).unwrap();
+        let r = Roughness::new(IsoClass::B, 3);
+        let p = RoadProfile::new(&v, Hog::Sine(0.07), Some(&r)).unwrap();
+        let truck = vbi_solver::vehicle::linear("sa5", Some(StaticLoads::Given)).unwrap();
+        CoupledSystem::new(truck, v, p, kmh / 3.6).unwrap()
+    };
+    let mut spans = vec![common::paper_span(10, 0.02); 3];
+    spans[1].length_m = 20.0;
+    let v = Viaduct::new(&spans, 8.0, 5.0).unwrap();
+    let p = RoadProfile::new(&v, Hog::Sine(0.07), None).unwrap();
+    let unequal = CoupledSystem::new(b_double(), v, p, 80.0 / 3.6).unwrap();
+    let systems = [
+        system(15, 28.0, 0.02, 0.07, None, 100.0),
+        sa5(70.0),
+        system(3, 28.0, 0.02, 0.07, Some(IsoClass::B), 60.0),
+        unequal,
+        system(4, 12.0, 0.015, 0.03, Some(IsoClass::C), 80.0),
+        sa5(110.0),
+        system(2, 28.0, 0.005, 0.0, None, 117.0),
+    ];
+    let plain = CrossingOptions::default();
+    let history = CrossingOptions {
+        history: true,
+        ..CrossingOptions::default()
+    };
+    let cases: Vec<(&CoupledSystem, &CrossingOptions)> = systems
+        .iter()
+        .enumerate()
+        .map(|(k, s)| (s, if k == 2 { &history } else { &plain }))
+        .collect();
+    // All but the unequal spans and the history take lanes: five, in two shapes.
+    let laned = cases
+        .iter()
+        .filter(|(s, o)| {
+            !o.history
+                && FastStepper::new(s, Newmark::default(), default_dt(s))
+                    .unwrap()
+                    .lockstep_ready()
+        })
+        .count();
+    assert_eq!(laned, 5);
+    let together = cross_lockstep(&cases);
+    assert_eq!(together.len(), cases.len());
+    for (k, (&(sys, opts), got)) in cases.iter().zip(&together).enumerate() {
+        let want = cross(sys, opts).unwrap();
+        let got = got.as_ref().unwrap();
+        assert_eq!(got.span_results, want.span_results, "case {k}: spans");
+        assert_eq!(got.tyres, want.tyres, "case {k}: tyres");
+        assert_eq!((got.dt, got.steps), (want.dt, want.steps), "case {k}");
+        assert_eq!(got.history.is_some(), want.history.is_some(), "case {k}");
+    }
+}
