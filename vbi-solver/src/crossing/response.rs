@@ -713,7 +713,7 @@ fn run_lanes<'s>(
             let f = lock.lane_mut(l).expect("a lane with a crossing");
             let st = f.state();
             quiet(lane.rec.record(&st, &mut Unobserved));
-            lane.rec.to_retire(&st, &mut to_retire);
+            lane.rec.retirements(&st, &mut to_retire);
             let done = st.step == lane.steps;
             for b in to_retire.drain(..) {
                 f.retire_block(b);
@@ -1026,7 +1026,7 @@ impl<'a> Recorder<'a> {
     /// (eta_j'/w_j)^2) for ever after, the moment is bounded by sum |m_j| A_j, the deflection
     /// by sum |phi_j| A_j and the acceleration by sum |phi_j| w_j^2 (1 + 2 zeta_j) A_j. Only a
     /// block of one span retires (a block over several is loaded to the end).
-    fn to_retire(&mut self, st: &State<'_>, out: &mut Vec<usize>) {
+    fn retirements(&mut self, st: &State<'_>, out: &mut Vec<usize>) {
         if self.records || !st.step.is_multiple_of(16) {
             return;
         }
@@ -1138,7 +1138,7 @@ fn drive<S: Stepper + ?Sized>(
     if !continued {
         rec.record(&stepper.state(), obs)?;
     }
-    // Without histories, spans the vehicle has left retire (`Recorder::to_retire`).
+    // Without histories, spans the vehicle has left retire (`Recorder::retirements`).
     let mut to_retire = Vec::with_capacity(ns);
     for n in stepper.state().step..steps {
         stepper.step()?;
@@ -1147,7 +1147,7 @@ fn drive<S: Stepper + ?Sized>(
         if n % PROGRESS_EVERY == 0 {
             obs.progress(n, steps);
         }
-        rec.to_retire(&st, &mut to_retire);
+        rec.retirements(&st, &mut to_retire);
         for b in to_retire.drain(..) {
             stepper.retire_block(b);
         }
