@@ -31,7 +31,7 @@ use crate::bridge::profile::{Hog, RoadProfile, Roughness};
 use crate::crossing::coupling::CoupledSystem;
 use crate::crossing::integrate::{FastStepper, IntegrationError, Stepper, default_dt};
 use crate::crossing::response::{
-    Crossing, Midspan, MidspanProbes, SpanResult, cross, static_peaks,
+    Crossing, Midspan, MidspanProbes, SpanResult, cross, cross_lockstep, static_peaks,
 };
 use crate::crossing::scenario::{Scenario, ScenarioError};
 
@@ -128,6 +128,30 @@ pub fn time_step(s: &Scenario, vehicle: &LinearVehicle) -> Result<f64, BatchErro
 pub fn direct(s: &Scenario, vehicle: &LinearVehicle) -> Result<Crossing, BatchError> {
     let sys = s.couple(vehicle.clone())?;
     Ok(cross(&sys, &s.options(false))?)
+}
+
+/// [`direct`] for each of `cases`, the crossings of one shape stepped together in SIMD lanes
+/// ([`cross_lockstep`]): each result bit for bit the one [`direct`] gives, in the order given.
+pub fn direct_many(
+    cases: &[&Scenario],
+    vehicle: &LinearVehicle,
+) -> Vec<Result<Crossing, BatchError>> {
+    let systems: Vec<Result<CoupledSystem, ScenarioError>> =
+        cases.iter().map(|s| s.couple(vehicle.clone())).collect();
+    let opts: Vec<_> = cases.iter().map(|s| s.options(false)).collect();
+    let pairs: Vec<_> = systems
+        .iter()
+        .zip(&opts)
+        .filter_map(|(s, o)| s.as_ref().ok().map(|s| (s, o)))
+        .collect();
+    let mut crossed = cross_lockstep(&pairs).into_iter();
+    systems
+        .into_iter()
+        .map(|s| match s {
+            Err(e) => Err(e.into()),
+            Ok(_) => Ok(crossed.next().expect("a crossing per system")?),
+        })
+        .collect()
 }
 
 /// How a group is computed.

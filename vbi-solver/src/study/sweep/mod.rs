@@ -560,6 +560,9 @@ pub fn sweep_with_progress(
             }
         }
     }
+    // Consecutive one-case direct items of one vehicle (not watched for load sharing) go
+    // together, so that their crossings share SIMD lanes (`batch::direct_many`).
+    let bundles = bundle(&work, |s| (key(s), sets.contains_key(&s.vehicle)));
     let todo: usize = work.iter().map(|w| w.1.len()).sum();
     progress.start(todo as u64);
     let pool = {
@@ -576,24 +579,25 @@ pub fn sweep_with_progress(
     let stop = AtomicBool::new(false);
     let mut first_error = None;
     std::thread::scope(|scope| {
-        let work = &work;
+        let (work, bundles) = (&work, &bundles);
         let vehicles = &vehicles;
         let sets = &sets;
         let (stop, mark) = (&stop, &mark);
         scope.spawn(move || {
             pool.install(|| {
-                work.par_iter()
-                    .enumerate()
-                    .for_each_with(tx, |tx, (w, (mode, cs, n_max))| {
-                        if stop.load(Ordering::Relaxed) {
-                            return;
-                        }
-                        let s0 = &cs[0].scenario;
-                        let v = &vehicles[&key(s0)];
-                        let result = match sets.get(&s0.vehicle) {
-                            Some(sets) => run_sharing(cs, v, sets),
-                            None => run_item(*mode, cs, *n_max, v),
-                        };
+                bundles.par_iter().for_each_with(tx, |tx, b| {
+                    if stop.load(Ordering::Relaxed) {
+                        return;
+                    }
+                    let items = &work[b.clone()];
+                    let s0 = &items[0].1[0].scenario;
+                    let v = &vehicles[&key(s0)];
+                    let results = match (sets.get(&s0.vehicle), items) {
+                        (Some(sets), [(_, cs, _)]) => vec![run_sharing(cs, v, sets)],
+                        (_, [(mode, cs, n_max)]) => vec![run_item(*mode, cs, *n_max, v)],
+                        _ => run_bundle(items, v),
+                    };
+                    for ((w, (_, cs, _)), result) in b.clone().zip(items).zip(results) {
                         let msg = result.map(|r| {
                             let mut text = String::new();
                             for (i, (c, sp)) in cs.iter().zip(&r.spans).enumerate() {
@@ -604,7 +608,8 @@ pub fn sweep_with_progress(
                             (text, r.crossings, r.steps)
                         });
                         let _ = tx.send((w, msg));
-                    });
+                    }
+                });
             });
         });
         // The writer: appends each group's rows as it comes, and syncs on a timer, whether or
@@ -765,6 +770,79 @@ fn run_item(
     } else {
         run_group(&sc, v, mode)?
     };
+    Ok(item_result(mode, cs, n_max, dt, case_results, torsion))
+}
+
+/// Most one-case items in one bundle: four lanes refilled three times, enough to keep the
+/// lanes full as crossings of different lengths end, few enough to spread a sweep's work
+/// over the threads.
+const BUNDLE: usize = 16;
+
+/// The work items in bundles: runs of consecutive direct one-case items whose `group` (the
+/// vehicle, and whether its load sharing is watched) is one and is not watched, at most
+/// [`BUNDLE`] each; every other item alone.
+fn bundle<K: PartialEq>(
+    work: &[(Mode, Vec<&Case>, usize)],
+    group: impl Fn(&Scenario) -> (K, bool),
+) -> Vec<std::ops::Range<usize>> {
+    let single = |w: &(Mode, Vec<&Case>, usize)| {
+        let (_, watched) = group(&w.1[0].scenario);
+        w.0 == Mode::Direct && w.2 == 0 && w.1.len() == 1 && !watched
+    };
+    let mut out: Vec<std::ops::Range<usize>> = Vec::new();
+    for (i, w) in work.iter().enumerate() {
+        let joins = out.last().is_some_and(|b| {
+            let prev = &work[b.end - 1];
+            b.end == i
+                && b.len() < BUNDLE
+                && single(prev)
+                && single(w)
+                && group(&prev.1[0].scenario).0 == group(&w.1[0].scenario).0
+        });
+        match out.last_mut() {
+            Some(b) if joins => b.end = i + 1,
+            _ => out.push(i..i + 1),
+        }
+    }
+    out
+}
+
+/// A bundle of one-case direct items of one vehicle, their crossings stepped together.
+fn run_bundle(
+    items: &[(Mode, Vec<&Case>, usize)],
+    v: &LinearVehicle,
+) -> Vec<Result<ItemResult, BatchError>> {
+    let scenarios: Vec<&Scenario> = items.iter().map(|(_, cs, _)| &cs[0].scenario).collect();
+    let crossed = crate::study::batch::direct_many(&scenarios, v);
+    items
+        .iter()
+        .zip(crossed)
+        .map(|((mode, cs, n_max), r)| {
+            let r = r?;
+            Ok(item_result(
+                *mode,
+                cs,
+                *n_max,
+                r.dt,
+                vec![r.span_results],
+                vec![r.torsion],
+            ))
+        })
+        .collect()
+}
+
+/// An item's result from its cases' span results: the crossings it took and the steps they
+/// integrated.
+fn item_result(
+    mode: Mode,
+    cs: &[&Case],
+    n_max: usize,
+    dt: f64,
+    case_results: Vec<Vec<crate::crossing::response::SpanResult>>,
+    torsion: Vec<Vec<SpanTorsion>>,
+) -> ItemResult {
+    let s0 = &cs[0].scenario;
+    let sc: Vec<_> = cs.iter().map(|c| c.scenario.clone()).collect();
     let dur = |s: &Scenario| -> f64 {
         let l: f64 = s.lengths().iter().sum::<f64>() + s.approach_m + s.departure_m;
         l / s.speed_ms()
@@ -782,12 +860,12 @@ fn run_item(
         };
         steps = (n as f64 * d / dt) as u64;
     }
-    Ok(ItemResult {
+    ItemResult {
         dt,
         spans: case_results,
         torsion,
         sharing: Vec::new(),
         crossings: n,
         steps,
-    })
+    }
 }
