@@ -265,3 +265,34 @@ fn four_bdouble_15_spans_steps_lockstep(b: divan::Bencher) {
         s
     });
 }
+
+/// Four whole B-double crossings of the 15 spans (94-100 km/h, dt 1 ms, recording, span
+/// retirement, static peaks), one after the other by `cross`.
+#[divan::bench(sample_count = 10)]
+fn four_bdouble_15_spans_alone(b: divan::Bencher) {
+    let systems: Vec<CoupledSystem> = [94.0, 96.0, 98.0, 100.0]
+        .map(|v| system("b-double", 15, v))
+        .into();
+    b.bench(|| {
+        systems
+            .iter()
+            .map(|sys| cross(sys, &opts()).unwrap().max_daf())
+            .sum::<f64>()
+    });
+}
+
+/// The same four crossings through `cross_lockstep` (bit for bit the same results).
+#[divan::bench(sample_count = 10)]
+fn four_bdouble_15_spans_lockstep(b: divan::Bencher) {
+    let systems: Vec<CoupledSystem> = [94.0, 96.0, 98.0, 100.0]
+        .map(|v| system("b-double", 15, v))
+        .into();
+    let o = opts();
+    let cases: Vec<(&CoupledSystem, &CrossingOptions)> = systems.iter().map(|s| (s, &o)).collect();
+    b.bench(|| {
+        vbi_solver::crossing::response::cross_lockstep(&cases)
+            .into_iter()
+            .map(|r| r.unwrap().max_daf())
+            .sum::<f64>()
+    });
+}

@@ -38,6 +38,9 @@ pub const WIDTH: usize = 4;
 /// Most tyres of a crossing in a lane (the single stepper's monomorphized Cholesky sizes).
 pub const MAX_TYRES: usize = 16;
 
+/// Most vehicle DOFs of a crossing in a lane (the accumulators of the vehicle products).
+pub const MAX_DOFS: usize = 64;
+
 /// One value per lane.
 type V = [f64; WIDTH];
 const ZERO: V = [0.0; WIDTH];
@@ -73,33 +76,27 @@ pub struct Lockstep<'s> {
     // Workspace of a step.
     /// Per tyre, its window slot in each lane, or [`NO_SLOT`].
     slot: Vec<[usize; WIDTH]>,
+    /// Per window slot `r`, each tyre's mask `[r * nt + i]`: 1 on the lanes where it stands
+    /// on the slot, else 0.
+    mk: Vec<V>,
     /// Per lane, the lowest span under a tyre (slot 0), or [`OFF_BRIDGE`].
     low: [usize; WIDTH],
     sn: Vec<V>,
     cs: Vec<V>,
     r: Vec<V>,
-    /// Shapes at the tyres and `D^-1` times them: `[i * m + j]`.
+    /// Shapes at the tyres and `D^-1` times them, mode-major: `[j * nt + i]`.
     phi: Vec<V>,
     psi: Vec<V>,
-    /// Per window slot: the damping predictor, the free-oscillator part and the modal
-    /// displacements: `[r * m + j]`.
-    yw: Vec<V>,
+    /// Per window slot: the free-oscillator part and the modal displacements: `[r * m + j]`.
     gw: Vec<V>,
     uw: Vec<V>,
     ny: Vec<V>,
     load: Vec<V>,
-    masked: Vec<V>,
     gq: Vec<V>,
     rhs: Vec<V>,
     coef: Vec<V>,
     qf: Vec<V>,
     e: Vec<V>,
-}
-
-/// Whether a lane's slot `r` holds tyre `i`.
-#[inline(always)]
-fn on_slot(slot: &[usize; WIDTH], r: usize) -> [bool; WIDTH] {
-    std::array::from_fn(|l| slot[l] == r)
 }
 
 impl<'s> Lockstep<'s> {
@@ -127,18 +124,17 @@ impl<'s> Lockstep<'s> {
             amp: ZERO,
             damp: v(m),
             slot: vec![[NO_SLOT; WIDTH]; nt],
+            mk: v(2 * nt),
             low: [OFF_BRIDGE; WIDTH],
             sn: v(nt),
             cs: v(nt),
             r: v(nt),
             phi: v(nt * m),
             psi: v(nt * m),
-            yw: v(2 * m),
             gw: v(2 * m),
             uw: v(2 * m),
             ny: v(nt),
             load: v(nt),
-            masked: v(nt),
             gq: v(nt),
             rhs: v(nt),
             coef: v(2 * nv + nt),
@@ -263,12 +259,12 @@ impl<'s> Lockstep<'s> {
                 self.coef[nv + a][l] = -f.vt[dofs.start + a];
             }
         }
-        if self.yw.len() < slots * m {
-            for v in [&mut self.yw, &mut self.gw, &mut self.uw] {
+        if self.gw.len() < slots * m {
+            for v in [&mut self.gw, &mut self.uw] {
                 v.resize(slots * m, ZERO);
             }
         }
-        // The window's damping predictors and free-oscillator parts; zero on a slot past the
+        // The window's free-oscillator parts; zero on a slot past the
         // lane's last span or not yet reached (no tyre there: nothing loads it).
         for l in 0..WIDTH {
             let lo = self.low[l];
@@ -279,39 +275,34 @@ impl<'s> Lockstep<'s> {
                     (b < f.st.active.len() && f.st.active[b]).then(|| (f, f.offs[b]))
                 });
                 for j in 0..m {
-                    let (y, g) = span.map_or((0.0, 0.0), |(f, o)| (f.yb[o + j], f.gb[o + j]));
-                    self.yw[r * m + j][l] = y;
-                    self.gw[r * m + j][l] = g;
+                    self.gw[r * m + j][l] = span.map_or(0.0, |(f, o)| f.gb[o + j]);
                 }
             }
         }
 
-        // Shape blocks: amp sin(j theta) by the recurrence, and D^-1 times them.
-        for i in 0..nt {
-            let (mut cur, mut prev) = (self.sn[i], ZERO);
-            let two_cos: V = std::array::from_fn(|l| 2.0 * self.cs[i][l]);
-            for j in 0..m {
-                let (ph, ps) = (&mut self.phi[i * m + j], &mut self.psi[i * m + j]);
-                for l in 0..WIDTH {
-                    ph[l] = self.amp[l] * cur[l];
-                    ps[l] = self.damp[j][l] * cur[l];
-                    let next = two_cos[l] * cur[l] - prev[l];
-                    prev[l] = cur[l];
-                    cur[l] = next;
-                }
+        // Per window slot, each tyre's mask (1 on the lanes where it stands on the slot).
+        if self.mk.len() < slots * nt {
+            self.mk.resize(slots * nt, ZERO);
+        }
+        for r in 0..slots {
+            for (mk, s) in self.mk[r * nt..(r + 1) * nt].iter_mut().zip(&self.slot) {
+                *mk = std::array::from_fn(|l| if s[l] == r { 1.0 } else { 0.0 });
             }
         }
+        let mk = &self.mk[..slots * nt];
 
-        // 3. Tyre terms: N_i y, d_i = k_i r_i (undamped), the load on the deck, and the loads
-        //    into the window's free-oscillator parts.
-        slot_products(
-            &mut self.ny,
-            &self.phi,
-            &self.yw,
-            &self.slot,
-            (m, slots),
-            true,
+        // Shape blocks, mode-major (`[j * nt + i]`): amp sin(j theta) by the recurrence, and
+        // D^-1 times them; the tyres' recurrences side by side.
+        shape_series(
+            (&mut self.phi, &mut self.psi),
+            (&self.sn, &self.cs),
+            (&self.amp, &self.damp),
+            nt,
         );
+        let (phi, psi) = (&self.phi[..m * nt], &self.psi[..m * nt]);
+
+        // 3. Tyre terms: d_i = k_i r_i (undamped, so `N_i y` does not enter), the load on the
+        //    deck, and the loads into the window's free-oscillator parts.
         for i in 0..nt {
             for l in 0..WIDTH {
                 let d = self.kt[i][l] * self.r[i][l];
@@ -320,73 +311,43 @@ impl<'s> Lockstep<'s> {
             }
         }
         for r in 0..slots {
-            mask(&mut self.masked, &self.load, &self.slot, r);
-            sub_slot(&mut self.gw[r * m..(r + 1) * m], &self.psi, &self.masked, m);
+            sub_slot(
+                &mut self.gw[r * m..(r + 1) * m],
+                psi,
+                &self.load,
+                &mk[r * nt..(r + 1) * nt],
+            );
         }
 
         // 4. The vehicle without tyres: q_free = QA u~ - QC v~ + Y d, and g_i . q_free.
-        for a in 0..nv {
-            let mut acc = ZERO;
-            for c in 0..nc {
-                let (x, col) = (&self.coef[c], &self.vcols[c * nv + a]);
-                for l in 0..WIDTH {
-                    acc[l] += x[l] * col[l];
-                }
-            }
-            self.qf[a] = acc;
-        }
+        self.qf.fill(ZERO);
+        combine(&mut self.qf, &self.vcols[..nc * nv], &self.coef[..nc]);
         tyre_tops(&mut self.gq, &self.gunit, &self.g, &self.qf);
 
         // 5. The contact system E p = h: E = P + S within each slot, h = N^T gb - G^T q_free.
-        for i in 0..nt {
-            self.rhs[i] = std::array::from_fn(|l| -self.gq[i][l]);
+        for (h, g) in self.rhs.iter_mut().zip(&self.gq) {
+            *h = std::array::from_fn(|l| -g[l]);
         }
-        slot_products(
-            &mut self.rhs,
-            &self.phi,
-            &self.gw,
-            &self.slot,
-            (m, slots),
-            false,
-        );
-        for i in 0..nt {
-            for k in 0..=i {
-                let same: [bool; WIDTH] = std::array::from_fn(|l| {
-                    self.slot[i][l] != NO_SLOT && self.slot[i][l] == self.slot[k][l]
-                });
-                let mut acc = ZERO;
-                if same.iter().any(|&s| s) {
-                    for j in 0..m {
-                        let (a, b) = (&self.phi[i * m + j], &self.psi[k * m + j]);
-                        for l in 0..WIDTH {
-                            acc[l] += a[l] * b[l];
-                        }
-                    }
-                }
-                let p = &self.p0[i * nt + k];
-                self.e[i * nt + k] =
-                    std::array::from_fn(|l| if same[l] { p[l] + acc[l] } else { p[l] });
-            }
-        }
+        slot_products(&mut self.rhs, phi, &self.gw, mk, (m, slots), true);
+        contact_matrix(&mut self.e, &self.p0, (phi, psi), mk, nt);
         let solved = cholesky_lanes(&mut self.e, &mut self.rhs, nt);
 
         // 6. Back-substitution: q = q_free + Y p, eta = gb - D^-1 N p on the window.
-        for a in 0..nv {
-            let mut acc = ZERO;
-            for i in 0..nt {
-                let (p, col) = (&self.rhs[i], &self.vcols[(2 * nv + i) * nv + a]);
-                for l in 0..WIDTH {
-                    acc[l] += p[l] * col[l];
-                }
-            }
+        let mut yp = [ZERO; MAX_DOFS];
+        combine(&mut yp[..nv], &self.vcols[2 * nv * nv..nc * nv], &self.rhs);
+        for (q, y) in self.qf.iter_mut().zip(&yp) {
             for l in 0..WIDTH {
-                self.qf[a][l] += acc[l];
+                q[l] += y[l];
             }
         }
         self.uw[..slots * m].copy_from_slice(&self.gw[..slots * m]);
         for r in 0..slots {
-            mask(&mut self.masked, &self.rhs, &self.slot, r);
-            sub_slot(&mut self.uw[r * m..(r + 1) * m], &self.psi, &self.masked, m);
+            sub_slot(
+                &mut self.uw[r * m..(r + 1) * m],
+                psi,
+                &self.rhs,
+                &mk[r * nt..(r + 1) * nt],
+            );
         }
 
         // 7. Per lane: the new displacements in, accelerations and velocities.
@@ -418,17 +379,7 @@ impl<'s> Lockstep<'s> {
         }
 
         // 8. Tyre forces from the deck deflection under each tyre and the vehicle above it.
-        for i in 0..nt {
-            self.ny[i] = ZERO;
-        }
-        slot_products(
-            &mut self.ny,
-            &self.phi,
-            &self.uw,
-            &self.slot,
-            (m, slots),
-            true,
-        );
+        slot_products(&mut self.ny, phi, &self.uw, mk, (m, slots), false);
         tyre_tops(&mut self.gq, &self.gunit, &self.g, &self.qf);
         for (l, res) in out.iter_mut().enumerate() {
             let Some(f) = self.lanes[l].as_mut() else {
@@ -451,65 +402,171 @@ impl<'s> Lockstep<'s> {
     }
 }
 
-/// `out_i (+)= N_i . x_slot(i)` per lane: each tyre's shapes against the modal vector of the
-/// window slot it stands on (`x[r * m..]`), summed over the modes from zero as
-/// `add_combination` sums; a tyre on no slot keeps `out_i` (`set`: the sum replaces it,
-/// else it is added).
+/// The shapes at the tyres, mode-major: `phi[j * nt + i] = amp sin((j+1) theta_i)` by the
+/// recurrence `sin((j+1) t) = 2 cos t sin(j t) - sin((j-1) t)` from `sin`, `cos` of each tyre's
+/// phase, and `psi[j * nt + i] = damp_j sin((j+1) theta_i)` (`damp_j = D_j^-1 amp`), in the
+/// operations of `lanes::sine_series`; a tyre starting at `sin = 0` gets zeros.
+#[inline(always)]
+fn shape_series(
+    (phi, psi): (&mut [V], &mut [V]),
+    (sin, cos): (&[V], &[V]),
+    (amp, damp): (&V, &[V]),
+    nt: usize,
+) {
+    let mut cur = [ZERO; MAX_TYRES];
+    let mut prev = [ZERO; MAX_TYRES];
+    let mut two_cos = [ZERO; MAX_TYRES];
+    let (cur, prev, two_cos) = (&mut cur[..nt], &mut prev[..nt], &mut two_cos[..nt]);
+    cur.copy_from_slice(&sin[..nt]);
+    for (t, c) in two_cos.iter_mut().zip(cos) {
+        *t = std::array::from_fn(|l| 2.0 * c[l]);
+    }
+    for ((ph, ps), dj) in phi
+        .chunks_exact_mut(nt)
+        .zip(psi.chunks_exact_mut(nt))
+        .zip(damp)
+    {
+        for i in 0..nt {
+            let (c, p, t) = (&mut cur[i], &mut prev[i], &two_cos[i]);
+            for l in 0..WIDTH {
+                ph[i][l] = amp[l] * c[l];
+                ps[i][l] = dj[l] * c[l];
+                let next = t[l] * c[l] - p[l];
+                p[l] = c[l];
+                c[l] = next;
+            }
+        }
+    }
+}
+
+/// `out_i = N_i . x_r` (or `out_i += ...` when `add`) per lane, `r` the window slot tyre `i`
+/// stands on, `x_r = x[r * m..]`: each tyre's shapes summed against each slot's modal vector
+/// from zero over the modes (as `add_combination` sums) and masked to its own slot, which adds
+/// zeros for the others (`0 + 1 a + 0 b = a`). A tyre on no slot gets zero (or keeps `out_i`).
 #[inline(always)]
 fn slot_products(
     out: &mut [V],
     phi: &[V],
     x: &[V],
-    slot: &[[usize; WIDTH]],
+    mk: &[V],
     (m, slots): (usize, usize),
-    set: bool,
+    add: bool,
 ) {
-    for (i, o) in out.iter_mut().enumerate() {
-        for r in 0..slots {
-            let here = on_slot(&slot[i], r);
-            if !here.iter().any(|&h| h) {
-                continue;
-            }
-            let mut acc = ZERO;
-            for j in 0..m {
-                let (a, b) = (&phi[i * m + j], &x[r * m + j]);
+    let nt = out.len();
+    let mut tot = [ZERO; MAX_TYRES];
+    let tot = &mut tot[..nt];
+    for r in 0..slots {
+        let mut acc = [ZERO; MAX_TYRES];
+        let acc = &mut acc[..nt];
+        for (row, y) in phi.chunks_exact(nt).zip(&x[r * m..(r + 1) * m]) {
+            for (a, p) in acc.iter_mut().zip(row) {
                 for l in 0..WIDTH {
-                    acc[l] += b[l] * a[l];
-                }
-            }
-            for l in 0..WIDTH {
-                if here[l] {
-                    o[l] = if set { acc[l] } else { o[l] + acc[l] };
+                    a[l] += y[l] * p[l];
                 }
             }
         }
+        for ((t, a), k) in tot
+            .iter_mut()
+            .zip(acc.iter())
+            .zip(&mk[r * nt..(r + 1) * nt])
+        {
+            for l in 0..WIDTH {
+                t[l] += k[l] * a[l];
+            }
+        }
+    }
+    for (o, t) in out.iter_mut().zip(tot.iter()) {
+        *o = if add {
+            std::array::from_fn(|l| o[l] + t[l])
+        } else {
+            *t
+        };
     }
 }
 
-/// `out_i = x_i` on the tyres of slot `r`, zero on the others.
-#[inline(always)]
-fn mask(out: &mut [V], x: &[V], slot: &[[usize; WIDTH]], r: usize) {
-    for ((o, x), s) in out.iter_mut().zip(x).zip(slot) {
-        let here = on_slot(s, r);
-        *o = std::array::from_fn(|l| if here[l] { x[l] } else { 0.0 });
-    }
-}
-
-/// `out_j -= sum_i psi_ij x_i` per lane, summed as `sub_products` sums a chunked row: one
+/// `out_j -= sum_i psi_ij mk_i x_i` per lane for the `m` rows of `out`, the tyres `i` masked
+/// by `mk` to one window slot, summed as `lanes::sub_products` sums a padded row: one
 /// accumulator per tyre index modulo four, the four added pairwise.
 #[inline(always)]
-fn sub_slot(out: &mut [V], psi: &[V], x: &[V], m: usize) {
-    for (j, o) in out.iter_mut().enumerate() {
+fn sub_slot(out: &mut [V], psi: &[V], x: &[V], mk: &[V]) {
+    let nt = mk.len();
+    let mut xm = [ZERO; MAX_TYRES];
+    for ((o, x), k) in xm.iter_mut().zip(x).zip(mk) {
+        *o = std::array::from_fn(|l| k[l] * x[l]);
+    }
+    let xm = &xm[..nt];
+    for (o, row) in out.iter_mut().zip(psi.chunks_exact(nt)) {
         let mut acc = [ZERO; 4];
-        for (i, xi) in x.iter().enumerate() {
-            let row = &psi[i * m + j];
-            let a = &mut acc[i % 4];
+        for (q, (p, x)) in row.iter().zip(xm).enumerate() {
+            let a = &mut acc[q % 4];
             for l in 0..WIDTH {
-                a[l] += row[l] * xi[l];
+                a[l] += p[l] * x[l];
             }
         }
         for l in 0..WIDTH {
             o[l] -= (acc[0][l] + acc[1][l]) + (acc[2][l] + acc[3][l]);
+        }
+    }
+}
+
+/// `out += sum_c coef_c col_c` per lane, column `c` the `out.len()` values at
+/// `cols[c * out.len()..]`: each entry summed over the columns in order from zero, as
+/// `add_combination` sums (the columns outer, so the entries' sums run side by side).
+#[inline(always)]
+fn combine(out: &mut [V], cols: &[V], coef: &[V]) {
+    let n = out.len();
+    let mut acc = [ZERO; MAX_DOFS];
+    let acc = &mut acc[..n];
+    for (col, x) in cols.chunks_exact(n).zip(coef) {
+        for (a, c) in acc.iter_mut().zip(col) {
+            for l in 0..WIDTH {
+                a[l] += x[l] * c[l];
+            }
+        }
+    }
+    for (o, a) in out.iter_mut().zip(acc.iter()) {
+        for l in 0..WIDTH {
+            o[l] += a[l];
+        }
+    }
+}
+
+/// `E = P + S` per lane, lower triangle, `S_ik = sum_j phi_ij psi_kj` where tyres `i` and `k`
+/// stand on one window slot (masks `mk`) and zero elsewhere: the sums from zero over the modes
+/// as the single stepper forms its rows.
+#[inline(always)]
+fn contact_matrix(e: &mut [V], p0: &[V], (phi, psi): (&[V], &[V]), mk: &[V], nt: usize) {
+    for i in 0..nt {
+        let mut acc = [ZERO; MAX_TYRES];
+        let acc = &mut acc[..=i];
+        for (ph, ps) in phi.chunks_exact(nt).zip(psi.chunks_exact(nt)) {
+            let x = ph[i];
+            for (a, p) in acc.iter_mut().zip(ps) {
+                for l in 0..WIDTH {
+                    a[l] += x[l] * p[l];
+                }
+            }
+        }
+        // Both on one slot: the sum of the slot masks' products is 1, else 0.
+        let mut same = [ZERO; MAX_TYRES];
+        let same = &mut same[..=i];
+        for mr in mk.chunks_exact(nt) {
+            for (s, k) in same.iter_mut().zip(mr) {
+                for l in 0..WIDTH {
+                    s[l] += mr[i][l] * k[l];
+                }
+            }
+        }
+        let row = &mut e[i * nt..i * nt + i + 1];
+        for (((o, p), a), s) in row
+            .iter_mut()
+            .zip(&p0[i * nt..])
+            .zip(acc.iter())
+            .zip(same.iter())
+        {
+            for l in 0..WIDTH {
+                o[l] = p[l] + s[l] * a[l];
+            }
         }
     }
 }
@@ -523,9 +580,9 @@ fn tyre_tops(out: &mut [V], gunit: &[usize], g: &[V], q: &[V]) {
         *o = match u {
             super::DENSE => {
                 let mut s = [-0.0; WIDTH];
-                for a in 0..nv {
+                for (g, q) in g[i * nv..(i + 1) * nv].iter().zip(q) {
                     for l in 0..WIDTH {
-                        s[l] += g[i * nv + a][l] * q[a][l];
+                        s[l] += g[l] * q[l];
                     }
                 }
                 s
@@ -540,25 +597,41 @@ fn tyre_tops(out: &mut [V], gunit: &[usize], g: &[V], q: &[V]) {
 /// Lane `l` is false where its `E` is not positive definite.
 #[inline(always)]
 fn cholesky_lanes(e: &mut [V], b: &mut [V], n: usize) -> [bool; WIDTH] {
+    macro_rules! by_size {
+        ($($k:literal)*) => {
+            match n {
+                $($k => cholesky_fixed::<$k>(e, b),)*
+                _ => unreachable!("at most MAX_TYRES tyres take a lane"),
+            }
+        };
+    }
+    by_size!(1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16)
+}
+
+/// [`cholesky_lanes`] for `N x N`: constant loop bounds.
+#[inline(always)]
+fn cholesky_fixed<const N: usize>(e: &mut [V], b: &mut [V]) -> [bool; WIDTH] {
+    let e = &mut e[..N * N];
+    let b = &mut b[..N];
     let mut ok = [true; WIDTH];
-    for j in 0..n {
-        let mut d = e[j * n + j];
+    for j in 0..N {
+        let mut d = e[j * N + j];
         for k in 0..j {
-            let x = e[j * n + k];
+            let x = e[j * N + k];
             for l in 0..WIDTH {
                 d[l] -= x[l] * x[l];
             }
         }
         let mut rd = ZERO;
         for l in 0..WIDTH {
-            ok[l] &= !(d[l].is_nan() || d[l] <= 0.0);
+            ok[l] &= d[l] > 0.0;
             rd[l] = 1.0 / d[l].sqrt();
         }
-        e[j * n + j] = rd;
-        for i in j + 1..n {
-            let mut s = e[i * n + j];
+        e[j * N + j] = rd;
+        for i in j + 1..N {
+            let mut s = e[i * N + j];
             for k in 0..j {
-                let (a, c) = (e[i * n + k], e[j * n + k]);
+                let (a, c) = (e[i * N + k], e[j * N + k]);
                 for l in 0..WIDTH {
                     s[l] -= a[l] * c[l];
                 }
@@ -566,32 +639,32 @@ fn cholesky_lanes(e: &mut [V], b: &mut [V], n: usize) -> [bool; WIDTH] {
             for l in 0..WIDTH {
                 s[l] *= rd[l];
             }
-            e[i * n + j] = s;
+            e[i * N + j] = s;
         }
     }
-    for i in 0..n {
+    for i in 0..N {
         let mut x = b[i];
         for k in 0..i {
-            let (a, y) = (e[i * n + k], b[k]);
+            let (a, y) = (e[i * N + k], b[k]);
             for l in 0..WIDTH {
                 x[l] -= a[l] * y[l];
             }
         }
-        let d = e[i * n + i];
+        let d = e[i * N + i];
         for l in 0..WIDTH {
             x[l] *= d[l];
         }
         b[i] = x;
     }
-    for i in (0..n).rev() {
+    for i in (0..N).rev() {
         let mut x = b[i];
-        for k in i + 1..n {
-            let (a, y) = (e[k * n + i], b[k]);
+        for k in i + 1..N {
+            let (a, y) = (e[k * N + i], b[k]);
             for l in 0..WIDTH {
                 x[l] -= a[l] * y[l];
             }
         }
-        let d = e[i * n + i];
+        let d = e[i * N + i];
         for l in 0..WIDTH {
             x[l] *= d[l];
         }
@@ -641,6 +714,7 @@ impl FastStepper<'_> {
             && !self.separating
             && !self.damped
             && (1..=MAX_TYRES).contains(&self.nt)
+            && self.nv <= MAX_DOFS
             && self.t_end.is_none()
             && alike
     }
