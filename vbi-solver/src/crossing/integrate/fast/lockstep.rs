@@ -58,11 +58,15 @@ pub struct Lockstep<'s> {
     nv: usize,
     nt: usize,
     m: usize,
+    /// `nv` and `nt` padded to whole blocks of four, the strides of the mode-major shapes and of
+    /// the vehicle's columns (padding holds zeros, so it adds nothing to any sum).
+    nvp: usize,
+    ntp: usize,
     /// Which coupling rows are a unit vector (their DOF), or dense; the same in every lane.
     gunit: Vec<usize>,
     wide: bool,
     // Each lane's constants, interleaved.
-    /// Columns of `K0^-1 (a0 M + a1 C)`, `K0^-1 C`, `Y = K0^-1 G`: `[c * nv + a]`.
+    /// Columns of `K0^-1 (a0 M + a1 C)`, `K0^-1 C`, `Y = K0^-1 G`: `[c * nvp + a]`.
     vcols: Vec<V>,
     /// `P = A^-1 + G^T K0^-1 G`: `[i * nt + k]`.
     p0: Vec<V>,
@@ -76,7 +80,7 @@ pub struct Lockstep<'s> {
     // Workspace of a step.
     /// Per tyre, its window slot in each lane, or [`NO_SLOT`].
     slot: Vec<[usize; WIDTH]>,
-    /// Per window slot `r`, each tyre's mask `[r * nt + i]`: 1 on the lanes where it stands
+    /// Per window slot `r`, each tyre's mask `[r * ntp + i]`: 1 on the lanes where it stands
     /// on the slot, else 0.
     mk: Vec<V>,
     /// Per lane, the lowest span under a tyre (slot 0), or [`OFF_BRIDGE`].
@@ -84,7 +88,7 @@ pub struct Lockstep<'s> {
     sn: Vec<V>,
     cs: Vec<V>,
     r: Vec<V>,
-    /// Shapes at the tyres and `D^-1` times them, mode-major: `[j * nt + i]`.
+    /// Shapes at the tyres and `D^-1` times them, mode-major: `[j * ntp + i]`.
     phi: Vec<V>,
     psi: Vec<V>,
     /// Per window slot: the free-oscillator part and the modal displacements: `[r * m + j]`.
@@ -108,15 +112,18 @@ impl<'s> Lockstep<'s> {
         }
         let (nv, nt) = (f.nv, f.nt);
         let m = f.sys.viaduct.blocks[0].modes();
+        let (nvp, ntp) = (nv.next_multiple_of(4), nt.next_multiple_of(4));
         let v = |n: usize| vec![ZERO; n];
         Some(Lockstep {
             lanes: (0..WIDTH).map(|_| None).collect(),
             nv,
             nt,
             m,
+            nvp,
+            ntp,
             gunit: f.units[0].gunit.clone(),
             wide: cpu_has_avx2(),
-            vcols: v((2 * nv + nt) * nv),
+            vcols: v((2 * nv + nt) * nvp),
             p0: v(nt * nt),
             g: v(nt * nv),
             kt: v(nt),
@@ -124,21 +131,21 @@ impl<'s> Lockstep<'s> {
             amp: ZERO,
             damp: v(m),
             slot: vec![[NO_SLOT; WIDTH]; nt],
-            mk: v(2 * nt),
+            mk: v(2 * ntp),
             low: [OFF_BRIDGE; WIDTH],
-            sn: v(nt),
-            cs: v(nt),
+            sn: v(ntp),
+            cs: v(ntp),
             r: v(nt),
-            phi: v(nt * m),
-            psi: v(nt * m),
+            phi: v(ntp * m),
+            psi: v(ntp * m),
             gw: v(2 * m),
             uw: v(2 * m),
-            ny: v(nt),
-            load: v(nt),
+            ny: v(ntp),
+            load: v(ntp),
             gq: v(nt),
-            rhs: v(nt),
+            rhs: v(ntp),
             coef: v(2 * nv + nt),
-            qf: v(nv),
+            qf: v(nvp),
             e: v(nt * nt),
         })
     }
@@ -159,11 +166,11 @@ impl<'s> Lockstep<'s> {
     pub fn load(&mut self, l: usize, f: FastStepper<'s>) {
         assert!(self.lanes[l].is_none(), "lane {l} is taken");
         assert!(self.fits(&f), "the crossing does not fit this lockstep");
-        let (nv, nt) = (self.nv, self.nt);
+        let (nv, nt, nvp) = (self.nv, self.nt, self.nvp);
         let u = &f.units[0];
         for c in 0..2 * nv + nt {
             for a in 0..nv {
-                self.vcols[c * nv + a][l] = u.vcols[c * u.nvp + a];
+                self.vcols[c * nvp + a][l] = u.vcols[c * u.nvp + a];
             }
         }
         for i in 0..nt {
@@ -230,6 +237,7 @@ impl<'s> Lockstep<'s> {
     fn step_lanes(&mut self) -> [Result<(), IntegrationError>; WIDTH] {
         let mut out: [Result<(), IntegrationError>; WIDTH] = std::array::from_fn(|_| Ok(()));
         let (nv, nt, m) = (self.nv, self.nt, self.m);
+        let (nvp, ntp) = (self.nvp, self.ntp);
         let nc = 2 * nv + nt;
 
         // 1-2. Per lane: tyre geometry, road input and predictors, on its own stepper.
@@ -281,25 +289,25 @@ impl<'s> Lockstep<'s> {
         }
 
         // Per window slot, each tyre's mask (1 on the lanes where it stands on the slot).
-        if self.mk.len() < slots * nt {
-            self.mk.resize(slots * nt, ZERO);
+        if self.mk.len() < slots * ntp {
+            self.mk.resize(slots * ntp, ZERO);
         }
         for r in 0..slots {
-            for (mk, s) in self.mk[r * nt..(r + 1) * nt].iter_mut().zip(&self.slot) {
+            for (mk, s) in self.mk[r * ntp..].iter_mut().zip(&self.slot) {
                 *mk = std::array::from_fn(|l| if s[l] == r { 1.0 } else { 0.0 });
             }
         }
-        let mk = &self.mk[..slots * nt];
+        let mk = &self.mk[..slots * ntp];
 
-        // Shape blocks, mode-major (`[j * nt + i]`): amp sin(j theta) by the recurrence, and
+        // Shape blocks, mode-major (`[j * ntp + i]`): amp sin(j theta) by the recurrence, and
         // D^-1 times them; the tyres' recurrences side by side.
         shape_series(
             (&mut self.phi, &mut self.psi),
             (&self.sn, &self.cs),
             (&self.amp, &self.damp),
-            nt,
+            ntp,
         );
-        let (phi, psi) = (&self.phi[..m * nt], &self.psi[..m * nt]);
+        let (phi, psi) = (&self.phi[..m * ntp], &self.psi[..m * ntp]);
 
         // 3. Tyre terms: d_i = k_i r_i (undamped, so `N_i y` does not enter), the load on the
         //    deck, and the loads into the window's free-oscillator parts.
@@ -315,26 +323,30 @@ impl<'s> Lockstep<'s> {
                 &mut self.gw[r * m..(r + 1) * m],
                 psi,
                 &self.load,
-                &mk[r * nt..(r + 1) * nt],
+                &mk[r * ntp..(r + 1) * ntp],
             );
         }
 
         // 4. The vehicle without tyres: q_free = QA u~ - QC v~ + Y d, and g_i . q_free.
         self.qf.fill(ZERO);
-        combine(&mut self.qf, &self.vcols[..nc * nv], &self.coef[..nc]);
-        tyre_tops(&mut self.gq, &self.gunit, &self.g, &self.qf);
+        combine(&mut self.qf, &self.vcols[..nc * nvp], &self.coef[..nc]);
+        tyre_tops(&mut self.gq, &self.gunit, &self.g, &self.qf[..nv]);
 
         // 5. The contact system E p = h: E = P + S within each slot, h = N^T gb - G^T q_free.
         for (h, g) in self.rhs.iter_mut().zip(&self.gq) {
             *h = std::array::from_fn(|l| -g[l]);
         }
-        slot_products(&mut self.rhs, phi, &self.gw, mk, (m, slots), true);
-        contact_matrix(&mut self.e, &self.p0, (phi, psi), mk, nt);
+        slot_products(&mut self.rhs[..ntp], phi, &self.gw, mk, (m, slots), true);
+        contact_matrix(&mut self.e, &self.p0, (phi, psi), mk, (nt, ntp));
         let solved = cholesky_lanes(&mut self.e, &mut self.rhs, nt);
 
         // 6. Back-substitution: q = q_free + Y p, eta = gb - D^-1 N p on the window.
         let mut yp = [ZERO; MAX_DOFS];
-        combine(&mut yp[..nv], &self.vcols[2 * nv * nv..nc * nv], &self.rhs);
+        combine(
+            &mut yp[..nvp],
+            &self.vcols[2 * nv * nvp..nc * nvp],
+            &self.rhs[..nt],
+        );
         for (q, y) in self.qf.iter_mut().zip(&yp) {
             for l in 0..WIDTH {
                 q[l] += y[l];
@@ -346,7 +358,7 @@ impl<'s> Lockstep<'s> {
                 &mut self.uw[r * m..(r + 1) * m],
                 psi,
                 &self.rhs,
-                &mk[r * nt..(r + 1) * nt],
+                &mk[r * ntp..(r + 1) * ntp],
             );
         }
 
@@ -379,8 +391,8 @@ impl<'s> Lockstep<'s> {
         }
 
         // 8. Tyre forces from the deck deflection under each tyre and the vehicle above it.
-        slot_products(&mut self.ny, phi, &self.uw, mk, (m, slots), false);
-        tyre_tops(&mut self.gq, &self.gunit, &self.g, &self.qf);
+        slot_products(&mut self.ny[..ntp], phi, &self.uw, mk, (m, slots), false);
+        tyre_tops(&mut self.gq, &self.gunit, &self.g, &self.qf[..nv]);
         for (l, res) in out.iter_mut().enumerate() {
             let Some(f) = self.lanes[l].as_mut() else {
                 continue;
@@ -402,47 +414,47 @@ impl<'s> Lockstep<'s> {
     }
 }
 
-/// The shapes at the tyres, mode-major: `phi[j * nt + i] = amp sin((j+1) theta_i)` by the
+/// The shapes at the tyres, mode-major: `phi[j * ntp + i] = amp sin((j+1) theta_i)` by the
 /// recurrence `sin((j+1) t) = 2 cos t sin(j t) - sin((j-1) t)` from `sin`, `cos` of each tyre's
-/// phase, and `psi[j * nt + i] = damp_j sin((j+1) theta_i)` (`damp_j = D_j^-1 amp`), in the
-/// operations of `lanes::sine_series`; a tyre starting at `sin = 0` gets zeros.
+/// phase, and `psi[j * ntp + i] = damp_j sin((j+1) theta_i)` (`damp_j = D_j^-1 amp`), in the
+/// operations of `lanes::sine_series`; a tyre starting at `sin = 0` (off the bridge, padding)
+/// gets zeros.
 #[inline(always)]
 fn shape_series(
     (phi, psi): (&mut [V], &mut [V]),
     (sin, cos): (&[V], &[V]),
     (amp, damp): (&V, &[V]),
-    nt: usize,
+    ntp: usize,
 ) {
-    let mut cur = [ZERO; MAX_TYRES];
-    let mut prev = [ZERO; MAX_TYRES];
-    let mut two_cos = [ZERO; MAX_TYRES];
-    let (cur, prev, two_cos) = (&mut cur[..nt], &mut prev[..nt], &mut two_cos[..nt]);
-    cur.copy_from_slice(&sin[..nt]);
-    for (t, c) in two_cos.iter_mut().zip(cos) {
-        *t = std::array::from_fn(|l| 2.0 * c[l]);
-    }
-    for ((ph, ps), dj) in phi
-        .chunks_exact_mut(nt)
-        .zip(psi.chunks_exact_mut(nt))
-        .zip(damp)
+    for (b, (s4, c4)) in sin[..ntp]
+        .chunks_exact(4)
+        .zip(cos.chunks_exact(4))
+        .enumerate()
     {
-        for i in 0..nt {
-            let (c, p, t) = (&mut cur[i], &mut prev[i], &two_cos[i]);
-            for l in 0..WIDTH {
-                ph[i][l] = amp[l] * c[l];
-                ps[i][l] = dj[l] * c[l];
-                let next = t[l] * c[l] - p[l];
-                p[l] = c[l];
-                c[l] = next;
+        let mut cur: [V; 4] = [s4[0], s4[1], s4[2], s4[3]];
+        let mut prev = [ZERO; 4];
+        let two_cos: [V; 4] = std::array::from_fn(|q| std::array::from_fn(|l| 2.0 * c4[q][l]));
+        for (j, dj) in damp.iter().enumerate() {
+            let o = j * ntp + 4 * b;
+            let (ph, ps) = (&mut phi[o..o + 4], &mut psi[o..o + 4]);
+            for q in 0..4 {
+                for l in 0..WIDTH {
+                    ph[q][l] = amp[l] * cur[q][l];
+                    ps[q][l] = dj[l] * cur[q][l];
+                    let next = two_cos[q][l] * cur[q][l] - prev[q][l];
+                    prev[q][l] = cur[q][l];
+                    cur[q][l] = next;
+                }
             }
         }
     }
 }
 
-/// `out_i = N_i . x_r` (or `out_i += ...` when `add`) per lane, `r` the window slot tyre `i`
-/// stands on, `x_r = x[r * m..]`: each tyre's shapes summed against each slot's modal vector
-/// from zero over the modes (as `add_combination` sums) and masked to its own slot, which adds
-/// zeros for the others (`0 + 1 a + 0 b = a`). A tyre on no slot gets zero (or keeps `out_i`).
+/// `out_i = N_i . x_r` (or `out_i += ...` when `add`) per lane for the `ntp` tyres, `r` the
+/// window slot tyre `i` stands on, `x_r = x[r * m..]`: each tyre's shapes summed against each
+/// slot's modal vector from zero over the modes (as `add_combination` sums) and masked to its
+/// own slot, which adds zeros for the others (`0 + 1 a + 0 b = a`). A tyre on no slot gets zero
+/// (or keeps `out_i`). Four tyres at a time, their sums in registers.
 #[inline(always)]
 fn slot_products(
     out: &mut [V],
@@ -452,55 +464,52 @@ fn slot_products(
     (m, slots): (usize, usize),
     add: bool,
 ) {
-    let nt = out.len();
-    let mut tot = [ZERO; MAX_TYRES];
-    let tot = &mut tot[..nt];
-    for r in 0..slots {
-        let mut acc = [ZERO; MAX_TYRES];
-        let acc = &mut acc[..nt];
-        for (row, y) in phi.chunks_exact(nt).zip(&x[r * m..(r + 1) * m]) {
-            for (a, p) in acc.iter_mut().zip(row) {
+    let ntp = out.len();
+    for (b, o4) in out.chunks_exact_mut(4).enumerate() {
+        let mut tot = [ZERO; 4];
+        for r in 0..slots {
+            let mut acc = [ZERO; 4];
+            for (j, y) in x[r * m..(r + 1) * m].iter().enumerate() {
+                let p = &phi[j * ntp + 4 * b..j * ntp + 4 * b + 4];
+                for q in 0..4 {
+                    for l in 0..WIDTH {
+                        acc[q][l] += y[l] * p[q][l];
+                    }
+                }
+            }
+            let k = &mk[r * ntp + 4 * b..r * ntp + 4 * b + 4];
+            for q in 0..4 {
                 for l in 0..WIDTH {
-                    a[l] += y[l] * p[l];
+                    tot[q][l] += k[q][l] * acc[q][l];
                 }
             }
         }
-        for ((t, a), k) in tot
-            .iter_mut()
-            .zip(acc.iter())
-            .zip(&mk[r * nt..(r + 1) * nt])
-        {
+        for q in 0..4 {
             for l in 0..WIDTH {
-                t[l] += k[l] * a[l];
+                o4[q][l] = if add { o4[q][l] + tot[q][l] } else { tot[q][l] };
             }
         }
     }
-    for (o, t) in out.iter_mut().zip(tot.iter()) {
-        *o = if add {
-            std::array::from_fn(|l| o[l] + t[l])
-        } else {
-            *t
-        };
-    }
 }
 
-/// `out_j -= sum_i psi_ij mk_i x_i` per lane for the `m` rows of `out`, the tyres `i` masked
-/// by `mk` to one window slot, summed as `lanes::sub_products` sums a padded row: one
+/// `out_j -= sum_i psi_ij mk_i x_i` per lane for the `m` rows of `out`, over the `ntp` tyres
+/// masked by `mk` to one window slot, summed as `lanes::sub_products` sums a padded row: one
 /// accumulator per tyre index modulo four, the four added pairwise.
 #[inline(always)]
 fn sub_slot(out: &mut [V], psi: &[V], x: &[V], mk: &[V]) {
-    let nt = mk.len();
+    let ntp = mk.len();
     let mut xm = [ZERO; MAX_TYRES];
     for ((o, x), k) in xm.iter_mut().zip(x).zip(mk) {
         *o = std::array::from_fn(|l| k[l] * x[l]);
     }
-    let xm = &xm[..nt];
-    for (o, row) in out.iter_mut().zip(psi.chunks_exact(nt)) {
+    let xm = &xm[..ntp];
+    for (o, row) in out.iter_mut().zip(psi.chunks_exact(ntp)) {
         let mut acc = [ZERO; 4];
-        for (q, (p, x)) in row.iter().zip(xm).enumerate() {
-            let a = &mut acc[q % 4];
-            for l in 0..WIDTH {
-                a[l] += p[l] * x[l];
+        for (p4, x4) in row.chunks_exact(4).zip(xm.chunks_exact(4)) {
+            for q in 0..4 {
+                for l in 0..WIDTH {
+                    acc[q][l] += p4[q][l] * x4[q][l];
+                }
             }
         }
         for l in 0..WIDTH {
@@ -509,63 +518,69 @@ fn sub_slot(out: &mut [V], psi: &[V], x: &[V], mk: &[V]) {
     }
 }
 
-/// `out += sum_c coef_c col_c` per lane, column `c` the `out.len()` values at
-/// `cols[c * out.len()..]`: each entry summed over the columns in order from zero, as
-/// `add_combination` sums (the columns outer, so the entries' sums run side by side).
+/// `out += sum_c coef_c col_c` per lane, column `c` the `out.len()` (a multiple of four) values
+/// at `cols[c * out.len()..]`: each entry summed over the columns in order from zero, as
+/// `add_combination` sums; four entries at a time, their sums in registers.
 #[inline(always)]
 fn combine(out: &mut [V], cols: &[V], coef: &[V]) {
     let n = out.len();
-    let mut acc = [ZERO; MAX_DOFS];
-    let acc = &mut acc[..n];
-    for (col, x) in cols.chunks_exact(n).zip(coef) {
-        for (a, c) in acc.iter_mut().zip(col) {
-            for l in 0..WIDTH {
-                a[l] += x[l] * c[l];
+    for (b, o4) in out.chunks_exact_mut(4).enumerate() {
+        let mut acc = [ZERO; 4];
+        for (col, x) in cols.chunks_exact(n).zip(coef) {
+            let c = &col[4 * b..4 * b + 4];
+            for q in 0..4 {
+                for l in 0..WIDTH {
+                    acc[q][l] += x[l] * c[q][l];
+                }
             }
         }
-    }
-    for (o, a) in out.iter_mut().zip(acc.iter()) {
-        for l in 0..WIDTH {
-            o[l] += a[l];
+        for q in 0..4 {
+            for l in 0..WIDTH {
+                o4[q][l] += acc[q][l];
+            }
         }
     }
 }
 
-/// `E = P + S` per lane, lower triangle, `S_ik = sum_j phi_ij psi_kj` where tyres `i` and `k`
-/// stand on one window slot (masks `mk`) and zero elsewhere: the sums from zero over the modes
-/// as the single stepper forms its rows.
+/// `E = P + S` per lane, lower triangle (`nt x nt`, rows `nt` apart), `S_ik = sum_j phi_ij
+/// psi_kj` where tyres `i` and `k` stand on one window slot (masks `mk`, rows `ntp` apart) and
+/// zero elsewhere: the sums from zero over the modes as the single stepper forms its rows,
+/// four columns at a time in registers.
 #[inline(always)]
-fn contact_matrix(e: &mut [V], p0: &[V], (phi, psi): (&[V], &[V]), mk: &[V], nt: usize) {
+fn contact_matrix(
+    e: &mut [V],
+    p0: &[V],
+    (phi, psi): (&[V], &[V]),
+    mk: &[V],
+    (nt, ntp): (usize, usize),
+) {
     for i in 0..nt {
-        let mut acc = [ZERO; MAX_TYRES];
-        let acc = &mut acc[..=i];
-        for (ph, ps) in phi.chunks_exact(nt).zip(psi.chunks_exact(nt)) {
-            let x = ph[i];
-            for (a, p) in acc.iter_mut().zip(ps) {
-                for l in 0..WIDTH {
-                    a[l] += x[l] * p[l];
+        for kb in (0..=i).step_by(4) {
+            let mut acc = [ZERO; 4];
+            for (ph, ps) in phi.chunks_exact(ntp).zip(psi.chunks_exact(ntp)) {
+                let x = ph[i];
+                let p = &ps[kb..kb + 4];
+                for q in 0..4 {
+                    for l in 0..WIDTH {
+                        acc[q][l] += x[l] * p[q][l];
+                    }
                 }
             }
-        }
-        // Both on one slot: the sum of the slot masks' products is 1, else 0.
-        let mut same = [ZERO; MAX_TYRES];
-        let same = &mut same[..=i];
-        for mr in mk.chunks_exact(nt) {
-            for (s, k) in same.iter_mut().zip(mr) {
-                for l in 0..WIDTH {
-                    s[l] += mr[i][l] * k[l];
+            // Both on one slot: the sum of the slot masks' products is 1, else 0.
+            let mut same = [ZERO; 4];
+            for mr in mk.chunks_exact(ntp) {
+                let k = &mr[kb..kb + 4];
+                for q in 0..4 {
+                    for l in 0..WIDTH {
+                        same[q][l] += mr[i][l] * k[q][l];
+                    }
                 }
             }
-        }
-        let row = &mut e[i * nt..i * nt + i + 1];
-        for (((o, p), a), s) in row
-            .iter_mut()
-            .zip(&p0[i * nt..])
-            .zip(acc.iter())
-            .zip(same.iter())
-        {
-            for l in 0..WIDTH {
-                o[l] = p[l] + s[l] * a[l];
+            for q in 0..(i + 1 - kb).min(4) {
+                let (o, p) = (i * nt + kb + q, &p0[i * nt + kb + q]);
+                for l in 0..WIDTH {
+                    e[o][l] = p[l] + same[q][l] * acc[q][l];
+                }
             }
         }
     }
