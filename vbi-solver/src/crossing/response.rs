@@ -665,6 +665,28 @@ struct Lane<'a> {
     steps: usize,
 }
 
+/// Fewest crossings that step faster in lanes than one after the other (`vbi bench lanes`:
+/// two crossings in lanes took 1.1 times their time one after the other, three 0.88 times,
+/// four 0.76 times: an empty lane costs as much as a full one).
+const LANES_PAY_FROM: usize = 3;
+
+/// Finish a crossing taken out of its lane by its own stepper, recording as the lanes do.
+fn alone(f: &mut FastStepper<'_>, lane: &mut Lane<'_>) -> Result<(), IntegrationError> {
+    let mut to_retire = Vec::new();
+    while f.state().step < lane.steps {
+        f.step()?;
+        let st = f.state();
+        lane.rec
+            .record(&st, &mut Unobserved)
+            .expect("an unobserved record");
+        lane.rec.retirements(&st, &mut to_retire);
+        for b in to_retire.drain(..) {
+            f.retire_block(b);
+        }
+    }
+    Ok(())
+}
+
 /// Cross the `queue` in the lanes of `lock`, a crossing taking the lane the last one left.
 fn run_lanes<'s>(
     lock: &mut Lockstep<'s>,
@@ -677,7 +699,7 @@ fn run_lanes<'s>(
     let finish = |rec: Recorder<'_>, f: &FastStepper<'_>, case: usize, steps: usize| {
         let (sys, opts) = cases[case];
         let statics = span_statics(sys, opts.static_method);
-        Ok(rec.finish(&statics, f.dt(), steps, &f.state()))
+        rec.finish(&statics, f.dt(), steps, &f.state())
     };
     queue.reverse();
     let mut lanes: Vec<Option<Lane<'s>>> = (0..LOCKSTEP_WIDTH).map(|_| None).collect();
@@ -691,7 +713,7 @@ fn run_lanes<'s>(
                 quiet(rec.record(&f.state(), &mut Unobserved));
                 let steps = (sys.duration() / f.dt()).ceil() as usize;
                 if f.state().step >= steps {
-                    out[case] = Some(finish(rec, &f, case, steps));
+                    out[case] = Some(Ok(finish(rec, &f, case, steps)));
                     continue;
                 }
                 lock.load(l, f);
@@ -699,6 +721,20 @@ fn run_lanes<'s>(
             }
         }
         if lock.is_empty() {
+            return;
+        }
+        // Fewer crossings than pay for the lanes (the last of a queue, or a short one): each
+        // goes on alone from where it stands, the same stepper, so the same numbers.
+        let occupied = lanes.iter().filter(|l| l.is_some()).count();
+        if queue.is_empty() && occupied < LANES_PAY_FROM {
+            for (l, slot) in lanes.iter_mut().enumerate() {
+                let Some(mut lane) = slot.take() else {
+                    continue;
+                };
+                let mut f = lock.take(l).expect("a lane with a crossing");
+                let done = alone(&mut f, &mut lane);
+                out[lane.case] = Some(done.map(|()| finish(lane.rec, &f, lane.case, lane.steps)));
+            }
             return;
         }
         let stepped = lock.step();
@@ -721,7 +757,7 @@ fn run_lanes<'s>(
             if done {
                 let f = lock.take(l).expect("a lane with a crossing");
                 let lane = slot.take().expect("a lane with a crossing");
-                out[lane.case] = Some(finish(lane.rec, &f, lane.case, lane.steps));
+                out[lane.case] = Some(Ok(finish(lane.rec, &f, lane.case, lane.steps)));
             }
         }
     }

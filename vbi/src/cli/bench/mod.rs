@@ -1,6 +1,7 @@
 //! `vbi bench derive`: how long Kane's method takes, and how the cost grows with the number of
 //! trailers. `vbi bench crossing`: the two crossing targets with both builds of the
-//! step. `vbi bench traffic`: four trucks against one. `vbi bench startup`: the whole `vbi run`
+//! step. `vbi bench traffic`: four trucks against one. `vbi bench lanes`: crossings alone
+//! against crossings in SIMD lanes ([`lanes`]). `vbi bench startup`: the whole `vbi run`
 //! and `vbi vehicle list` processes against the crossing itself. `vbi bench stock`: a sample of
 //! a bridge-stock study, and the wall time of the whole study on 1 to 512 cores ([`stock`]).
 //! Timings are medians (and minima) of repeated runs, so compare rows of one
@@ -15,6 +16,7 @@ use clap::Subcommand;
 use super::CliError;
 use super::args::{whole, whole_in};
 
+mod lanes;
 mod stock;
 
 /// Most repetitions of a timing: a median of 1,000 runs is as good as it gets, and more only
@@ -83,6 +85,14 @@ pub(crate) enum BenchCommand {
     Traffic {
         /// Repetitions per case (median and fastest are reported), 1 to 1000.
         #[arg(long, value_name = "N", default_value_t = 10, allow_negative_numbers = true, value_parser = repeat)]
+        repeat: usize,
+    },
+    /// Crossings one at a time against the same crossings stepped together in SIMD lanes, on
+    /// one thread: Table 3's and Fig. 5's grids, and the gain by modes, spans, tyres and the
+    /// number of crossings sharing the lanes (each row checks both give the same numbers).
+    Lanes {
+        /// Rounds per row, each running both ways (the median is reported), 1 to 1000.
+        #[arg(long, value_name = "N", default_value_t = 3, allow_negative_numbers = true, value_parser = repeat)]
         repeat: usize,
     },
     /// Whole processes of this binary (`vbi run` of the default case, `vbi vehicle list`,
@@ -382,6 +392,7 @@ pub(crate) fn run(cmd: BenchCommand) -> Result<(), CliError> {
     match cmd {
         BenchCommand::Crossing { repeat } => crossing(repeat, &mut out)?,
         BenchCommand::Traffic { repeat } => traffic(repeat, &mut out)?,
+        BenchCommand::Lanes { repeat } => lanes::run(repeat, &mut out)?,
         BenchCommand::Startup { repeat } => startup(repeat, &mut out)?,
         BenchCommand::Stock {
             bridges,
