@@ -287,6 +287,11 @@ fn command_line_misuse() {
             "'--repeat <N>'",
         ),
         (
+            &["bench", "lanes", "--repeat", "0"],
+            2,
+            "'--repeat <N>': must be between 1 and 1000",
+        ),
+        (
             &["bench", "startup", "--repeat", "1001"],
             2,
             "'--repeat <N>': must be between 1 and 1000",

@@ -115,15 +115,17 @@ fn same(a: &Crossing, b: &Crossing) -> bool {
 pub(super) fn run(repeat: usize, out: &mut impl Write) -> Result<(), CliError> {
     writeln!(
         out,
-        "{:<58} {:>6} {:>5} {:>10} {:>11} {:>11} {:>9} {:>9} {:>6}",
+        "{:<58} {:>6} {:>3} {:>8} {:>10} {:>10} {:>8} {:>8} {:>8} {:>8} {:>6}",
         "crossings (one thread)",
         "axis",
         "n",
         "steps",
-        "alone (ms)",
-        "lanes (ms)",
+        "alone ms",
+        "lanes ms",
         "alone/s",
         "lanes/s",
+        "µs/step",
+        "µs/step",
         "ratio"
     )?;
     for r in rows() {
@@ -166,7 +168,7 @@ pub(super) fn run(repeat: usize, out: &mut impl Write) -> Result<(), CliError> {
         let n = cases.len() as f64;
         writeln!(
             out,
-            "{:<58} {:>6} {:>5} {:>10} {:>11.1} {:>11.1} {:>9.1} {:>9.1} {:>5.2}x",
+            "{:<58} {:>6} {:>3} {:>8} {:>10.1} {:>10.1} {:>8.1} {:>8.1} {:>8.3} {:>8.3} {:>5.2}x",
             r.name,
             r.axis,
             cases.len(),
@@ -175,13 +177,16 @@ pub(super) fn run(repeat: usize, out: &mut impl Write) -> Result<(), CliError> {
             l * 1e3,
             n / a,
             n / l,
+            a * 1e6 / steps as f64,
+            l * 1e6 / steps as f64,
             a / l
         )?;
     }
     writeln!(
         out,
-        "\nalone/s, lanes/s: crossings per second on this one thread; every row's results are \
-         the same numbers both ways."
+        "\nalone/s, lanes/s: crossings per second on this one thread; µs/step: per crossing's \
+         step, alone then in lanes (recording, retirement and static peaks included); every \
+         row's results are the same numbers both ways."
     )?;
     Ok(())
 }
