@@ -1378,10 +1378,11 @@ impl FastStepper<'_> {
             }
         }
 
-        // 3. Tyre terms: d_i enters the vehicle, the load e_i the bridge.
+        // 3. Tyre terms: d_i enters the vehicle, the load e_i the bridge. The deck's damping
+        //    predictor under a tyre, N_i y, enters only through the tyre's damping.
         ny.fill(0.0);
         load.fill(0.0);
-        for (k, gr) in groups.iter().enumerate() {
+        for (k, gr) in groups.iter().enumerate().filter(|_| damped) {
             let l = gr.lanes();
             add_combination(
                 &mut ny[l.clone()],
@@ -1397,6 +1398,19 @@ impl FastStepper<'_> {
                 continue;
             }
             let t = u.tyres.clone();
+            if !damped {
+                // Undamped tyres: d_i = k_i r_i, and the load W_i + d_i.
+                for i in t {
+                    d[i] = kt[i] * r[i];
+                    if separating {
+                        pfix[i] = -(w[i] + d[i]);
+                    }
+                    if lane[i] != NO_LANE {
+                        load[lane[i]] = w[i] + d[i];
+                    }
+                }
+                continue;
+            }
             tyre_tops(&mut gq[t.clone()], &u.gunit, &u.g, &yb[u.dofs.clone()]);
             for i in t {
                 let nyi = match lane[i] {
@@ -1621,13 +1635,16 @@ impl FastStepper<'_> {
             }
         }
 
-        // 8. Tyre forces on the deck, from the deck deflection and velocity under each tyre.
+        // 8. Tyre forces on the deck, from the deck deflection and velocity under each tyre
+        //    (the velocities only through a tyre's damping).
         ny.fill(0.0);
         nyd.fill(0.0);
         for (k, gr) in groups.iter().enumerate() {
             let (l, m) = (gr.lanes(), gr.off..gr.off + gr.modes);
             add_combination(&mut ny[l.clone()], shapes(k, &l), ntp, &st.u[m.clone()]);
-            add_combination(&mut nyd[l.clone()], shapes(k, &l), ntp, &st.v[m]);
+            if damped {
+                add_combination(&mut nyd[l.clone()], shapes(k, &l), ntp, &st.v[m]);
+            }
         }
         // The convective rate v_i N'_i.eta under the damped tyres.
         if convective {
@@ -1651,7 +1668,9 @@ impl FastStepper<'_> {
             }
             let t = u.tyres.clone();
             tyre_tops(&mut gq[t.clone()], &u.gunit, &u.g, &st.u[u.dofs.clone()]);
-            tyre_tops(&mut gv[t.clone()], &u.gunit, &u.g, &st.v[u.dofs.clone()]);
+            if damped {
+                tyre_tops(&mut gv[t.clone()], &u.gunit, &u.g, &st.v[u.dofs.clone()]);
+            }
             for i in t {
                 let (nyi, mut nydi) = match lane[i] {
                     NO_LANE => (0.0, 0.0),
@@ -1661,7 +1680,10 @@ impl FastStepper<'_> {
                     nydi += nconv[lane[i]];
                 }
                 let oi = order[i];
-                st.force[oi] = w[i] + kt[i] * (r[i] + nyi - gq[i]) + ct[i] * (rd[i] + nydi - gv[i]);
+                st.force[oi] = w[i] + kt[i] * (r[i] + nyi - gq[i]);
+                if damped {
+                    st.force[oi] += ct[i] * (rd[i] + nydi - gv[i]);
+                }
                 if separating {
                     // The force it would carry in contact, and its spring's part.
                     let spring = w[i] + kt[i] * (r[i] + nyi - gq[i]);
