@@ -49,7 +49,7 @@ use super::cholesky;
 use super::contact;
 
 mod lockstep;
-use super::lanes::{LANES, add_combination, padded, sine_series, sub_products};
+use super::lanes::{LANES, add_combination, add_gram_rows, padded, sine_series, sub_products};
 use super::{Common, Consts, IntegrationError, Newmark, OFF_BRIDGE, State, Stepper};
 use crate::bridge::block::{BlockShape, Hermite, ModalBlock, SampledModes};
 use crate::crossing::coupling::{Contact, CoupledSystem};
@@ -225,8 +225,6 @@ pub struct FastStepper<'s> {
     nyd: Vec<f64>,
     /// Per lane: the load of the tyre on the deck in the Newmark right-hand side.
     load: Vec<f64>,
-    /// One column of a shape block.
-    col: Vec<f64>,
     rhs: Vec<f64>,
     e: Vec<f64>,
     /// Whether tyres may leave the road ([`Contact::Separating`]), and whether a tyre is
@@ -404,7 +402,6 @@ impl<'s> FastStepper<'s> {
             ny: vec![0.0; ntp],
             nyd: vec![0.0; ntp],
             load: vec![0.0; ntp],
-            col: vec![0.0; maxm],
             rhs: vec![0.0; ntp],
             e: vec![0.0; nt * ntp],
             st,
@@ -1066,7 +1063,6 @@ impl FastStepper<'_> {
             ny,
             nyd,
             load,
-            col,
             rhs,
             e,
             separating,
@@ -1492,18 +1488,7 @@ impl FastStepper<'_> {
             let l = gr.lanes();
             let (ph, ps) = (shapes(k, &l), scaled(k, &l));
             add_combination(&mut rhs[l.clone()], ph, ntp, &gb[gr.off..gr.off + gr.modes]);
-            let col = &mut col[..gr.modes];
-            for i in gr.first..gr.end {
-                for (j, c) in col.iter_mut().enumerate() {
-                    *c = ph[j * ntp + i - l.start];
-                }
-                add_combination(
-                    &mut e[i * ntp + l.start..i * ntp + padded(i + 1)],
-                    ps,
-                    ntp,
-                    col,
-                );
-            }
+            add_gram_rows(e, ntp, (ph, ps), gr.modes, l, gr.first..gr.end);
         }
         // A damped tyre's convective term (row i: + b_i N'_i.(gb - psi p)) or a tyre in the air
         // (p_i fixed): the full system over the lanes, by LU.

@@ -63,6 +63,47 @@ fn add_combination_block<const C: usize>(
     }
 }
 
+/// The rows of a Gram block into `e` (rows `stride` apart): for every row `i` in `rows` and
+/// every column `b` of the chunks from `chunks.start` to the end of row `i`'s chunk,
+/// `e[i * stride + b] += sum_j x_j(i) y_j(b)` over the `m` rows of `xs` and `ys` (row `j` at
+/// `j * stride`, lane `b` at `b - chunks.start`), summed from zero over `j` in order as
+/// [`add_combination`] sums. Four rows by four columns at a time, the sixteen sums in registers.
+#[inline(always)]
+pub fn add_gram_rows(
+    e: &mut [f64],
+    stride: usize,
+    (xs, ys): (&[f64], &[f64]),
+    m: usize,
+    chunks: std::ops::Range<usize>,
+    rows: std::ops::Range<usize>,
+) {
+    debug_assert!(chunks.start.is_multiple_of(LANES) && chunks.end.is_multiple_of(LANES));
+    let base = chunks.start;
+    for r0 in chunks.clone().step_by(LANES) {
+        for c0 in (base..=r0).step_by(LANES) {
+            let mut acc = [[0.0; LANES]; LANES];
+            for j in 0..m {
+                let x = &xs[j * stride + r0 - base..j * stride + r0 - base + LANES];
+                let y = &ys[j * stride + c0 - base..j * stride + c0 - base + LANES];
+                for a in 0..LANES {
+                    for q in 0..LANES {
+                        acc[a][q] += x[a] * y[q];
+                    }
+                }
+            }
+            for (a, acc) in acc.iter().enumerate() {
+                let i = r0 + a;
+                if rows.contains(&i) {
+                    let row = &mut e[i * stride + c0..i * stride + c0 + LANES];
+                    for q in 0..LANES {
+                        row[q] += acc[q];
+                    }
+                }
+            }
+        }
+    }
+}
+
 /// `out[j] -= row_j . x` for each `j`, row `j` starting at `rows[j * stride]`; `x.len()` is a
 /// multiple of [`LANES`].
 #[inline(always)]
@@ -189,6 +230,35 @@ mod tests {
     fn sub_products_and_dot_equal_plain_sums() {
         for stride in [4, 8, 12, 16, 20] {
             sub_products_case(5, stride);
+        }
+    }
+
+    #[test]
+    fn add_gram_rows_equals_plain_sums_on_its_rows_only() {
+        // A group of tyres 5..11 on the chunks 4..12 of 16 lanes, 7 modes: rows 5..11 get
+        // their sums up to the end of their chunk; rows outside the group and the upper
+        // chunks are untouched.
+        let (stride, m) = (16, 7);
+        let (xs, ys) = (rows(m, stride), rows(m, stride + 3)[3..].to_vec());
+        let mut e = vec![0.5; stride * stride];
+        add_gram_rows(&mut e, stride, (&xs, &ys), m, 4..12, 5..11);
+        for i in 0..stride {
+            for b in 0..stride {
+                let inside = (5..11).contains(&i) && (4..padded(i + 1)).contains(&b);
+                let want = if inside {
+                    let sum: f64 = (0..m)
+                        .map(|j| xs[j * stride + i - 4] * ys[j * stride + b - 4])
+                        .sum();
+                    0.5 + sum
+                } else {
+                    0.5
+                };
+                assert!(
+                    close(e[i * stride + b], want),
+                    "({i}, {b}): {} vs {want}",
+                    e[i * stride + b]
+                );
+            }
         }
     }
 
