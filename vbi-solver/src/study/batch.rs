@@ -29,11 +29,14 @@ use kane_core::numeric::LinearVehicle;
 
 use crate::bridge::profile::{Hog, RoadProfile, Roughness};
 use crate::crossing::coupling::CoupledSystem;
-use crate::crossing::integrate::{FastStepper, IntegrationError, Stepper, default_dt};
+use crate::crossing::integrate::{FastStepper, IntegrationError, State, Stepper, default_dt};
 use crate::crossing::response::{
-    Crossing, Midspan, MidspanProbes, SpanResult, cross, cross_lockstep, static_peaks,
+    Crossing, CrossingOptions, Midspan, MidspanProbes, SpanResult, cross, cross_lockstep,
+    static_peaks,
 };
 use crate::crossing::scenario::{Scenario, ScenarioError};
+use crate::study::lanes::{Run, step_all};
+pub use crate::study::lanes::Stepping;
 
 /// Why a batch failed.
 #[derive(Debug, thiserror::Error)]
@@ -47,48 +50,6 @@ pub enum BatchError {
     /// The cases do not share what the batch shares.
     #[error("batch: {0}")]
     Mismatch(String),
-}
-
-/// Midspan histories of one component crossing: `m[k * n + step]` for span `k` of `n` steps.
-struct Histories {
-    n: usize,
-    m: Vec<f64>,
-    y: Vec<f64>,
-    a: Vec<f64>,
-}
-
-fn record(
-    sys: &CoupledSystem,
-    stepper: &mut FastStepper<'_>,
-    steps: usize,
-    probes: &MidspanProbes,
-) -> Result<Histories, IntegrationError> {
-    let ns = sys.viaduct.len();
-    let n = steps + 1;
-    let mut h = Histories {
-        n,
-        m: vec![0.0; ns * n],
-        y: vec![0.0; ns * n],
-        a: vec![0.0; ns * n],
-    };
-    let mut put = |st: &crate::crossing::integrate::State<'_>, step: usize| {
-        for k in 0..ns {
-            let r = if st.span_active[k] {
-                probes.eval(k, st)
-            } else {
-                Midspan::default()
-            };
-            h.m[k * n + step] = r.moment;
-            h.y[k * n + step] = r.deflection;
-            h.a[k * n + step] = r.acceleration;
-        }
-    };
-    put(&stepper.state(), 0);
-    for step in 1..n {
-        stepper.step()?;
-        put(&stepper.state(), step);
-    }
-    Ok(h)
 }
 
 /// Per-span hog heights (m) of a scenario.
@@ -252,33 +213,91 @@ pub fn run_group(
                 case_results: spans,
             })
         }
-        Mode::Superpose => {
-            if !cases.iter().all(|c| batchable(c) && uniform_hog(c)) {
-                return Err(BatchError::Mismatch(
-                    "superposition needs sine hogs of one height on every span".into(),
-                ));
-            }
-            let any_hog = cases
-                .iter()
-                .any(|c| hog_heights(c).iter().any(|&h| h != 0.0));
-            superpose(cases, vehicle, &seeds_of(cases), any_hog)
+        Mode::Superpose => superpose_many(&[cases], vehicle, Stepping::Lanes)
+            .pop()
+            .expect("a result per group"),
+    }
+}
+
+/// Midspan histories of one component crossing: `m[k * n + step]` for span `k` of `n` steps.
+struct Histories {
+    n: usize,
+    m: Vec<f64>,
+    y: Vec<f64>,
+    a: Vec<f64>,
+}
+
+impl Histories {
+    /// Zero histories of `ns` spans over `n` instants.
+    fn new(ns: usize, n: usize) -> Histories {
+        Histories {
+            n,
+            m: vec![0.0; ns * n],
+            y: vec![0.0; ns * n],
+            a: vec![0.0; ns * n],
+        }
+    }
+
+    /// Record the instant `st` (at its step) from the midspans `probes`.
+    fn put(&mut self, probes: &MidspanProbes, st: &State<'_>) {
+        let (n, step) = (self.n, st.step);
+        for k in 0..self.m.len() / n {
+            let r = if st.span_active[k] {
+                probes.eval(k, st)
+            } else {
+                Midspan::default()
+            };
+            self.m[k * n + step] = r.moment;
+            self.y[k * n + step] = r.deflection;
+            self.a[k * n + step] = r.acceleration;
         }
     }
 }
 
-fn superpose(
-    cases: &[Scenario],
-    vehicle: &LinearVehicle,
-    seeds: &[u64],
+/// The unit hog: 1 mm on every span.
+const UNIT_HOG_M: f64 = 1.0e-3;
+
+/// A superposed group before its components are crossed.
+struct Superposition<'c> {
+    cases: &'c [Scenario],
+    seeds: Vec<u64>,
+    dt: f64,
+    opts: CrossingOptions,
+    /// The component crossings: the static loads on a flat road, then the weightless vehicle
+    /// over the unit hog (when a case has a hog), then over each seed's roughness.
+    systems: Vec<CoupledSystem>,
+    /// Whether `systems[1]` is the unit hog's.
     any_hog: bool,
-) -> Result<GroupResult, BatchError> {
-    let first = &cases[0];
+}
+
+/// The component systems of the group `cases`, checked for superposition.
+fn superposition<'c>(
+    cases: &'c [Scenario],
+    vehicle: &LinearVehicle,
+) -> Result<Superposition<'c>, BatchError> {
+    let Some(first) = cases.first() else {
+        return Err(BatchError::Mismatch("a group without cases".into()));
+    };
+    let key = group_key(first);
+    if cases.iter().any(|c| group_key(c) != key) {
+        return Err(BatchError::Mismatch(
+            "cases differ in more than hog height and seed".into(),
+        ));
+    }
+    if !cases.iter().all(|c| batchable(c) && uniform_hog(c)) {
+        return Err(BatchError::Mismatch(
+            "superposition needs sine hogs of one height on every span".into(),
+        ));
+    }
+    let any_hog = cases
+        .iter()
+        .any(|c| hog_heights(c).iter().any(|&h| h != 0.0));
+    let seeds = seeds_of(cases);
     // The time step of the full system (the roughness raises the governing frequency); the
     // components must all use it.
     let dt = time_step(first, vehicle)?;
     let viaduct = first.viaduct()?;
     let ns = viaduct.len();
-    let opts = first.options(false);
     let weightless = {
         let mut v = vehicle.clone();
         for c in &mut v.tyres {
@@ -286,36 +305,22 @@ fn superpose(
         }
         v
     };
-    let flat = RoadProfile::smooth(&viaduct);
     let speed = first.speed_ms();
-    let run = |veh: &LinearVehicle,
-               profile: RoadProfile|
-     -> Result<(Histories, CoupledSystem), BatchError> {
+    let couple = |veh: &LinearVehicle, profile: RoadProfile| {
         // In the case's lane, as its own crossing (`Scenario::couple`): a modal file's
         // shapes along the wheel tracks see where the wheels run.
-        let sys = CoupledSystem::new(veh.clone(), viaduct.clone(), profile, speed)
+        CoupledSystem::new(veh.clone(), viaduct.clone(), profile, speed)
             .and_then(|s| s.with_lane_offset(first.lane_offset_m))
-            .map_err(ScenarioError::from)?;
-        let steps = (sys.duration() / dt).ceil() as usize;
-        let probes = MidspanProbes::new(&sys, opts.static_method);
-        let mut st = FastStepper::new(&sys, opts.newmark, dt)?;
-        let h = record(&sys, &mut st, steps, &probes)?;
-        drop(st);
-        Ok((h, sys))
+            .map_err(ScenarioError::from)
     };
-    let (hw, sys_w) = run(vehicle, flat)?;
-    // Unit hog: 1 mm on every span.
-    let unit = vec![1.0e-3; ns];
-    let hh = if any_hog {
-        let hogs: Vec<Hog> = unit.iter().map(|&h| Hog::Sine(h)).collect();
+    let mut systems = vec![couple(vehicle, RoadProfile::smooth(&viaduct))?];
+    if any_hog {
+        let hogs = vec![Hog::Sine(UNIT_HOG_M); ns];
         let p = RoadProfile::with_hogs(&viaduct, &hogs, None).map_err(ScenarioError::from)?;
-        Some(run(&weightless, p)?.0)
-    } else {
-        None
-    };
-    let mut hr = Vec::with_capacity(seeds.len());
+        systems.push(couple(&weightless, p)?);
+    }
     if let Some(class) = first.roughness {
-        for &seed in seeds {
+        for &seed in &seeds {
             let hogs = vec![Hog::None; ns];
             // Each wheel track's road as the case's own (`Scenario::profile`).
             let r = Roughness {
@@ -325,9 +330,109 @@ fn superpose(
             };
             let p =
                 RoadProfile::with_hogs(&viaduct, &hogs, Some(&r)).map_err(ScenarioError::from)?;
-            hr.push(run(&weightless, p)?.0);
+            systems.push(couple(&weightless, p)?);
         }
     }
+    Ok(Superposition {
+        cases,
+        seeds,
+        dt,
+        opts: first.options(false),
+        systems,
+        any_hog,
+    })
+}
+
+/// [`run_group`] by superposition for each of `groups` (every group's cases sharing
+/// [`group_key`], superposable): all their component crossings stepped as `stepping` says
+/// (in lanes, a sweep's consecutive groups share them). The results, in the order of the
+/// groups, are bit for bit the same either way.
+pub fn superpose_many(
+    groups: &[&[Scenario]],
+    vehicle: &LinearVehicle,
+    stepping: Stepping,
+) -> Vec<Result<GroupResult, BatchError>> {
+    let parts: Vec<_> = groups.iter().map(|g| superposition(g, vehicle)).collect();
+    let probes: Vec<Vec<MidspanProbes>> = parts
+        .iter()
+        .map(|p| match p {
+            Ok(p) => (p.systems.iter())
+                .map(|s| MidspanProbes::new(s, p.opts.static_method))
+                .collect(),
+            Err(_) => Vec::new(),
+        })
+        .collect();
+    // Per group, its components' histories, or its first failure (in component order).
+    let mut hists: Vec<Vec<Option<Histories>>> = Vec::with_capacity(parts.len());
+    let mut failed: Vec<Option<(usize, IntegrationError)>> = parts.iter().map(|_| None).collect();
+    let mut runs = Vec::new();
+    for (g, p) in parts.iter().enumerate() {
+        let Ok(p) = p else {
+            hists.push(Vec::new());
+            continue;
+        };
+        hists.push(p.systems.iter().map(|_| None).collect());
+        let mut mine = Vec::with_capacity(p.systems.len());
+        for (c, sys) in p.systems.iter().enumerate() {
+            match FastStepper::new(sys, p.opts.newmark, p.dt) {
+                Ok(f) => {
+                    let steps = (sys.duration() / p.dt).ceil() as usize;
+                    let mut h = Histories::new(sys.viaduct.len(), steps + 1);
+                    h.put(&probes[g][c], &f.state());
+                    mine.push(Run {
+                        stepper: f,
+                        end: steps,
+                        tag: (g, c, h),
+                    });
+                }
+                Err(e) => {
+                    failed[g] = Some((c, e));
+                    mine.clear();
+                    break;
+                }
+            }
+        }
+        runs.extend(mine);
+    }
+    let mut watch = |t: &mut (usize, usize, Histories), f: &FastStepper<'_>, _: &mut Vec<_>| {
+        t.2.put(&probes[t.0][t.1], &f.state());
+        Ok(())
+    };
+    for ((g, c, h), r) in step_all(runs, stepping, &mut watch) {
+        match r {
+            Ok(()) => hists[g][c] = Some(h),
+            Err(e) => {
+                if failed[g].as_ref().is_none_or(|(c0, _)| c < *c0) {
+                    failed[g] = Some((c, e));
+                }
+            }
+        }
+    }
+    parts
+        .into_iter()
+        .zip(hists)
+        .zip(failed)
+        .map(|((p, h), failed)| {
+            let p = p?;
+            if let Some((_, e)) = failed {
+                return Err(e.into());
+            }
+            let h: Vec<Histories> = h
+                .into_iter()
+                .map(|h| h.expect("every component crossed"))
+                .collect();
+            Ok(combine(&p, &h))
+        })
+        .collect()
+}
+
+/// Each case of a superposed group from its components' histories `h` (in the order of
+/// [`Superposition::systems`]).
+fn combine(p: &Superposition<'_>, h: &[Histories]) -> GroupResult {
+    let sys_w = &p.systems[0];
+    let ns = sys_w.viaduct.len();
+    let (hw, hh) = (&h[0], p.any_hog.then(|| &h[1]));
+    let hr = &h[1 + usize::from(p.any_hog)..];
     // Static peaks: depend on the static loads and the spans only.
     let mut statics: Vec<(f64, f64)> = Vec::with_capacity(ns);
     for k in 0..ns {
@@ -337,18 +442,17 @@ fn superpose(
         {
             statics.push(statics[k - 1]);
         } else {
-            statics.push(static_peaks(&sys_w, k, opts.static_method));
+            statics.push(static_peaks(sys_w, k, p.opts.static_method));
         }
     }
     let n = hw.n;
-    let mut out = Vec::with_capacity(cases.len());
-    for c in cases {
+    let mut out = Vec::with_capacity(p.cases.len());
+    for c in p.cases {
         let h = hog_heights(c);
         // Scale of the unit hog: the hog in mm (the same on every span, checked by the mode).
-        let scale = h[0] / unit[0];
+        let scale = h[0] / UNIT_HOG_M;
         let r = if c.roughness.is_some() {
-            let j = seeds
-                .iter()
+            let j = (p.seeds.iter())
                 .position(|&s| s == c.seed)
                 .expect("seed collected");
             Some(&hr[j])
@@ -361,7 +465,7 @@ fn superpose(
             let o = k * n;
             for t in o..o + n {
                 let (mut m, mut y, mut a) = (hw.m[t], hw.y[t], hw.a[t]);
-                if let Some(hh) = &hh {
+                if let Some(hh) = hh {
                     m += scale * hh.m[t];
                     y += scale * hh.y[t];
                     a += scale * hh.a[t];
@@ -389,10 +493,10 @@ fn superpose(
         }
         out.push(spans);
     }
-    Ok(GroupResult {
-        dt,
+    GroupResult {
+        dt: p.dt,
         case_results: out,
-    })
+    }
 }
 
 /// Per-span results of the viaducts of `1..=n_max` equal spans of `s` (its `spans` ignored,
@@ -408,6 +512,29 @@ pub fn prefix_viaducts(
     vehicle: &LinearVehicle,
     n_max: usize,
 ) -> Result<GroupResult, BatchError> {
+    prefix_viaducts_many(&[(s, n_max)], vehicle, Stepping::Lanes)
+        .pop()
+        .expect("a result per item")
+}
+
+/// Peaks per span of a prefix run: moment, downward deflection, |acceleration|.
+type Peaks = Vec<(f64, f64, f64)>;
+
+/// One item of [`prefix_viaducts_many`] before it is crossed.
+struct Prefix {
+    dt: f64,
+    opts: CrossingOptions,
+    /// `systems[n - 1]`: the viaduct of `n` spans; the last is the long crossing's.
+    systems: Vec<CoupledSystem>,
+    probes: Vec<MidspanProbes>,
+    /// Where each span ends, m.
+    ends: Vec<f64>,
+    /// The static peaks of a span (all are alike).
+    statics: (f64, f64),
+}
+
+/// The systems of the viaducts of `1..=n_max` equal spans of `s`, checked for branching.
+fn prefix(s: &Scenario, vehicle: &LinearVehicle, n_max: usize) -> Result<Prefix, BatchError> {
     if s.span_lengths_m.is_some() || s.span_properties.is_some() || n_max == 0 {
         return Err(BatchError::Mismatch(
             "prefix viaducts need equal spans (`spans`, `span_length_m`)".into(),
@@ -430,21 +557,38 @@ pub fn prefix_viaducts(
         c
     };
     let full = with(n_max);
-    let sys = full.couple(vehicle.clone())?;
     let dt = time_step(&full, vehicle)?;
     let opts = full.options(false);
-    let probes = MidspanProbes::new(&sys, opts.static_method);
-    let ns = n_max;
-    let mut main = FastStepper::new(&sys, opts.newmark, dt)?;
-    let steps = (sys.duration() / dt).ceil() as usize;
-    // Peaks per span: moment, downward deflection, |acceleration|.
-    let mut peaks = vec![(f64::NEG_INFINITY, f64::NEG_INFINITY, 0.0f64); ns];
-    fn record(
-        probes: &MidspanProbes,
-        st: &crate::crossing::integrate::State<'_>,
-        peaks: &mut [(f64, f64, f64)],
-    ) {
-        for (k, p) in peaks.iter_mut().enumerate() {
+    let systems = (1..=n_max)
+        .map(|n| with(n).couple(vehicle.clone()))
+        .collect::<Result<Vec<_>, _>>()?;
+    let sys = &systems[n_max - 1];
+    Ok(Prefix {
+        dt,
+        probes: (systems.iter())
+            .map(|s| MidspanProbes::new(s, opts.static_method))
+            .collect(),
+        ends: (0..n_max).map(|k| sys.viaduct.supports[k + 1]).collect(),
+        statics: static_peaks(sys, 0, opts.static_method),
+        opts,
+        systems,
+    })
+}
+
+/// A run of a prefix item: the item, the spans of its viaduct, its peaks so far, and (the
+/// long crossing's) the shortest viaduct not yet branched off.
+struct PrefixRun {
+    item: usize,
+    n: usize,
+    peaks: Peaks,
+    next: usize,
+}
+
+impl Prefix {
+    /// Record the instant `st` of `run` into its peaks.
+    fn record(&self, run: &mut PrefixRun, st: &State<'_>) {
+        let probes = &self.probes[run.n - 1];
+        for (k, p) in run.peaks.iter_mut().enumerate() {
             let r = if st.span_active[k] {
                 probes.eval(k, st)
             } else {
@@ -455,65 +599,135 @@ pub fn prefix_viaducts(
             p.2 = p.2.max(r.acceleration.abs());
         }
     }
-    record(&probes, &main.state(), &mut peaks);
-    let ends: Vec<f64> = (0..ns).map(|k| sys.viaduct.supports[k + 1]).collect();
-    let motion = sys.traffic.members[0].motion;
-    let front = |t: f64| motion.front(t);
-    let mut statics: Vec<(f64, f64)> = Vec::with_capacity(ns);
-    for k in 0..ns {
-        if k > 0 {
-            statics.push(statics[0]);
-        } else {
-            statics.push(static_peaks(&sys, 0, opts.static_method));
+
+    /// Branch off the long crossing `main` (of `run`) every `n` whose last common step this
+    /// is: the front axle is still on span `n` now and leaves it during the next step.
+    fn branch<'s>(
+        &'s self,
+        run: &mut PrefixRun,
+        main: &FastStepper<'_>,
+        born: &mut Vec<Run<'s, PrefixRun>>,
+    ) -> Result<(), IntegrationError> {
+        let ns = self.systems.len();
+        let motion = self.systems[ns - 1].traffic.members[0].motion;
+        let j = main.state().step;
+        while run.next < ns && motion.front((j + 1) as f64 * self.dt) > self.ends[run.next - 1] {
+            let n = run.next;
+            let sys = &self.systems[n - 1];
+            let mut st = FastStepper::new(sys, self.opts.newmark, self.dt)?;
+            st.set_state(&main.state())?;
+            born.push(Run {
+                stepper: st,
+                end: (sys.duration() / self.dt).ceil() as usize,
+                tag: PrefixRun {
+                    item: run.item,
+                    n,
+                    peaks: run.peaks[..n].to_vec(),
+                    next: ns,
+                },
+            });
+            run.next += 1;
         }
+        Ok(())
     }
-    let result = |n: usize, peaks: &[(f64, f64, f64)]| -> Vec<SpanResult> {
-        (0..n)
-            .map(|k| {
-                let (mm, my, ma) = peaks[k];
-                let (ms, ys) = statics[k];
-                SpanResult {
-                    index: k + 1,
-                    daf: mm / ms,
-                    daf_deflection: my / ys,
-                    max_total_moment_nm: mm,
-                    max_static_moment_nm: ms,
-                    max_total_deflection_m: my,
-                    max_static_deflection_m: ys,
-                    max_abs_acceleration: ma,
-                }
+
+    /// The per-span results of a viaduct from its run's peaks.
+    fn result(&self, peaks: &[(f64, f64, f64)]) -> Vec<SpanResult> {
+        let (ms, ys) = self.statics;
+        (peaks.iter().enumerate())
+            .map(|(k, &(mm, my, ma))| SpanResult {
+                index: k + 1,
+                daf: mm / ms,
+                daf_deflection: my / ys,
+                max_total_moment_nm: mm,
+                max_static_moment_nm: ms,
+                max_total_deflection_m: my,
+                max_static_deflection_m: ys,
+                max_abs_acceleration: ma,
             })
             .collect()
-    };
-    let mut out: Vec<Vec<SpanResult>> = vec![Vec::new(); ns];
-    let mut next = 1; // the shortest viaduct not yet branched off
-    for j in 0..=steps {
-        if j > 0 {
-            main.step()?;
-            record(&probes, &main.state(), &mut peaks);
-        }
-        // Branch every n whose last common step this is: the front axle is still on span n
-        // now and leaves it during the next step.
-        while next < ns && front((j + 1) as f64 * dt) > ends[next - 1] {
-            let n = next;
-            let sn = with(n);
-            let sys_n = sn.couple(vehicle.clone())?;
-            let probes_n = MidspanProbes::new(&sys_n, opts.static_method);
-            let mut st = FastStepper::new(&sys_n, opts.newmark, dt)?;
-            st.set_state(&main.state())?;
-            let mut pk = peaks[..n].to_vec();
-            let steps_n = (sys_n.duration() / dt).ceil() as usize;
-            for _ in j + 1..=steps_n {
-                st.step()?;
-                record(&probes_n, &st.state(), &mut pk);
-            }
-            out[n - 1] = result(n, &pk);
-            next += 1;
+    }
+}
+
+/// [`prefix_viaducts`] for each `(scenario, n_max)` of `items` (one vehicle): the long
+/// crossings and their branches stepped as `stepping` says (in lanes, the long crossings of
+/// several items side by side, branches taking lanes as they leave). The results, in the order
+/// of the items, are bit for bit the same either way.
+pub fn prefix_viaducts_many(
+    items: &[(&Scenario, usize)],
+    vehicle: &LinearVehicle,
+    stepping: Stepping,
+) -> Vec<Result<GroupResult, BatchError>> {
+    let parts: Vec<_> = (items.iter())
+        .map(|&(s, n_max)| prefix(s, vehicle, n_max))
+        .collect();
+    let mut failed: Vec<Option<IntegrationError>> = parts.iter().map(|_| None).collect();
+    let mut runs = Vec::new();
+    for (i, p) in parts.iter().enumerate() {
+        let Ok(p) = p else { continue };
+        let ns = p.systems.len();
+        let sys = &p.systems[ns - 1];
+        let started = FastStepper::new(sys, p.opts.newmark, p.dt).and_then(|f| {
+            let mut run = PrefixRun {
+                item: i,
+                n: ns,
+                peaks: vec![(f64::NEG_INFINITY, f64::NEG_INFINITY, 0.0); ns],
+                next: 1,
+            };
+            p.record(&mut run, &f.state());
+            let mut born = Vec::new();
+            p.branch(&mut run, &f, &mut born)?;
+            born.push(Run {
+                stepper: f,
+                end: (sys.duration() / p.dt).ceil() as usize,
+                tag: run,
+            });
+            Ok(born)
+        });
+        match started {
+            Ok(r) => runs.extend(r),
+            Err(e) => failed[i] = Some(e),
         }
     }
-    out[ns - 1] = result(ns, &peaks);
-    Ok(GroupResult {
-        dt,
-        case_results: out,
-    })
+    let mut watch = |run: &mut PrefixRun, f: &FastStepper<'_>, born: &mut Vec<_>| {
+        let Ok(p) = &parts[run.item] else {
+            unreachable!("only items that start run")
+        };
+        p.record(run, &f.state());
+        if run.n == p.systems.len() {
+            p.branch(run, f, born)?;
+        }
+        Ok(())
+    };
+    let mut out: Vec<Vec<Vec<SpanResult>>> = (parts.iter())
+        .map(|p| p.as_ref().map_or(Vec::new(), |p| vec![Vec::new(); p.systems.len()]))
+        .collect();
+    for (run, r) in step_all(runs, stepping, &mut watch) {
+        match r {
+            Ok(()) => {
+                let Ok(p) = &parts[run.item] else {
+                    unreachable!("only items that start run")
+                };
+                out[run.item][run.n - 1] = p.result(&run.peaks);
+            }
+            Err(e) => {
+                failed[run.item].get_or_insert(e);
+            }
+        }
+    }
+    parts
+        .into_iter()
+        .zip(out)
+        .zip(failed)
+        .map(|((p, out), failed)| {
+            let p = p?;
+            if let Some(e) = failed {
+                return Err(e.into());
+            }
+            Ok(GroupResult {
+                dt: p.dt,
+                case_results: out,
+            })
+        })
+        .collect()
 }

@@ -3,6 +3,7 @@
 //! observes a sweep through [`sweep::Progress`].
 
 pub mod batch;
+mod lanes;
 mod definition;
 pub mod stock;
 pub mod sweep;
