@@ -35,8 +35,8 @@ use crate::crossing::response::{
     static_peaks,
 };
 use crate::crossing::scenario::{Scenario, ScenarioError};
-use crate::study::lanes::{Run, step_all};
 pub use crate::study::lanes::Stepping;
+use crate::study::lanes::{Run, step_all};
 
 /// Why a batch failed.
 #[derive(Debug, thiserror::Error)]
@@ -700,7 +700,10 @@ pub fn prefix_viaducts_many(
         Ok(())
     };
     let mut out: Vec<Vec<Vec<SpanResult>>> = (parts.iter())
-        .map(|p| p.as_ref().map_or(Vec::new(), |p| vec![Vec::new(); p.systems.len()]))
+        .map(|p| {
+            p.as_ref()
+                .map_or(Vec::new(), |p| vec![Vec::new(); p.systems.len()])
+        })
         .collect();
     for (run, r) in step_all(runs, stepping, &mut watch) {
         match r {

@@ -3,8 +3,8 @@
 //! observes a sweep through [`sweep::Progress`].
 
 pub mod batch;
-mod lanes;
 mod definition;
+mod lanes;
 pub mod stock;
 pub mod sweep;
 

@@ -963,3 +963,107 @@ fn prefix_viaducts_with_tyres_in_the_air_equal_direct_runs() {
         );
     }
 }
+
+/// Every number of `a` is bit for bit that of `b`.
+fn assert_bits(
+    a: &vbi_solver::study::batch::GroupResult,
+    b: &vbi_solver::study::batch::GroupResult,
+    what: &str,
+) {
+    assert_eq!(a.dt.to_bits(), b.dt.to_bits(), "{what}: dt");
+    assert_eq!(a.case_results.len(), b.case_results.len(), "{what}: cases");
+    for (i, (x, y)) in a.case_results.iter().zip(&b.case_results).enumerate() {
+        assert_eq!(x.len(), y.len(), "{what} case {i}: spans");
+        for (p, q) in x.iter().zip(y) {
+            let bits = |r: &vbi_solver::crossing::response::SpanResult| {
+                [
+                    r.daf,
+                    r.daf_deflection,
+                    r.max_total_moment_nm,
+                    r.max_static_moment_nm,
+                    r.max_total_deflection_m,
+                    r.max_static_deflection_m,
+                    r.max_abs_acceleration,
+                ]
+                .map(f64::to_bits)
+            };
+            assert_eq!(p.index, q.index);
+            assert_eq!(bits(p), bits(q), "{what} case {i} span {}", p.index);
+        }
+    }
+}
+
+/// Superposed groups and prefix viaducts computed with their crossings in SIMD lanes are bit
+/// for bit those computed one stepper at a time: several groups (more components than lanes,
+/// of different lengths, so lanes are refilled) and several prefix items side by side, whose
+/// branches take lanes as they leave. The crossings can take a lane, so the lanes are used.
+#[test]
+fn superposed_groups_and_prefix_viaducts_in_lanes_are_their_steppers_alone() {
+    use vbi_solver::crossing::integrate::FastStepper;
+    use vbi_solver::study::batch::{Stepping, prefix_viaducts_many, superpose_many, time_step};
+    let v = vehicle("sa5");
+    let group = |spans: usize, speed_kmh: f64, rough: Option<IsoClass>, seeds: &[u64]| {
+        let mut cases = Vec::new();
+        for &seed in seeds {
+            for hog in [0.0, 25.0, 50.0] {
+                cases.push(Scenario {
+                    vehicle: "sa5".into(),
+                    spans,
+                    span_length_m: 18.0,
+                    speed_kmh,
+                    hog_mm: Some(hog),
+                    roughness: rough,
+                    seed,
+                    ..Scenario::default()
+                });
+            }
+        }
+        assert_eq!(plan(&cases), Mode::Superpose);
+        cases
+    };
+    let groups = [
+        group(1, 110.0, Some(IsoClass::B), &[7, 8]),
+        group(3, 90.0, None, &[1]),
+        group(2, 130.0, Some(IsoClass::C), &[3, 4, 5]),
+    ];
+    for g in &groups {
+        let sys = g[1].system().unwrap();
+        let dt = time_step(&g[1], &v).unwrap();
+        let f = FastStepper::new(&sys, g[1].options(false).newmark, dt).unwrap();
+        assert!(f.lockstep_ready(), "a component takes a lane");
+    }
+    let refs: Vec<&[Scenario]> = groups.iter().map(Vec::as_slice).collect();
+    let lanes = superpose_many(&refs, &v, Stepping::Lanes);
+    let alone = superpose_many(&refs, &v, Stepping::Alone);
+    for (k, (a, b)) in lanes.iter().zip(&alone).enumerate() {
+        assert_bits(
+            a.as_ref().unwrap(),
+            b.as_ref().unwrap(),
+            &format!("group {k}"),
+        );
+    }
+    let cell = |speed_kmh: f64, roughness: Option<IsoClass>| Scenario {
+        vehicle: "sa5".into(),
+        span_length_m: 16.0,
+        speed_kmh,
+        roughness,
+        seed: 5,
+        ..Scenario::default()
+    };
+    let cells = [
+        cell(130.0, None),
+        cell(100.0, Some(IsoClass::B)),
+        cell(80.0, None),
+    ];
+    let items: Vec<(&Scenario, usize)> = cells.iter().zip([4, 5, 3]).collect();
+    let lanes = prefix_viaducts_many(&items, &v, Stepping::Lanes);
+    let alone = prefix_viaducts_many(&items, &v, Stepping::Alone);
+    for (k, (a, b)) in lanes.iter().zip(&alone).enumerate() {
+        let (a, b) = (a.as_ref().unwrap(), b.as_ref().unwrap());
+        assert!(
+            a.case_results.iter().all(|r| !r.is_empty()),
+            "every viaduct branched"
+        );
+        assert_bits(a, b, &format!("prefix item {k}"));
+    }
+}

@@ -39,7 +39,10 @@ use crate::crossing::response::{CrossError, cross_observed};
 use crate::crossing::scenario::Scenario;
 use crate::crossing::torsion::SpanTorsion;
 use crate::files::FileError;
-use crate::study::batch::{BatchError, GroupResult, Mode, cost, plan, run_group};
+use crate::study::batch::{
+    BatchError, GroupResult, Mode, Stepping, cost, plan, prefix_viaducts_many, run_group,
+    superpose_many,
+};
 use crate::study::{Case, FileDigests, Study, StudyError, case_identity, groups, stable_id};
 
 mod journal;
@@ -560,8 +563,9 @@ pub fn sweep_with_progress(
             }
         }
     }
-    // Consecutive one-case direct items of one vehicle (not watched for load sharing) go
-    // together, so that their crossings share SIMD lanes (`batch::direct_many`).
+    // Consecutive items of one kind (one-case direct, superposed, prefix viaducts) and one
+    // vehicle (not watched for load sharing) go together, so that their crossings share SIMD
+    // lanes (`run_bundle`).
     let bundles = bundle(&work, |s| (key(s), sets.contains_key(&s.vehicle)));
     let todo: usize = work.iter().map(|w| w.1.len()).sum();
     progress.start(todo as u64);
@@ -762,10 +766,7 @@ fn run_item(
         let g = crate::study::batch::prefix_viaducts(s0, v, n_max)?;
         GroupResult {
             dt: g.dt,
-            case_results: cs
-                .iter()
-                .map(|c| g.case_results[c.scenario.spans - 1].clone())
-                .collect(),
+            case_results: prefix_cases(cs, &g),
         }
     } else {
         run_group(&sc, v, mode)?
@@ -773,61 +774,158 @@ fn run_item(
     Ok(item_result(mode, cs, n_max, dt, case_results, torsion))
 }
 
-/// Most one-case items in one bundle: four lanes refilled three times, enough to keep the
-/// lanes full as crossings of different lengths end, few enough to spread a sweep's work
-/// over the threads.
-const BUNDLE: usize = 16;
+/// What a bundle holds: items of one kind, whose crossings are stepped together in SIMD
+/// lanes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Kind {
+    /// One-case direct items (`batch::direct_many`).
+    Direct,
+    /// Superposed groups (`batch::superpose_many`).
+    Superpose,
+    /// Prefix viaducts (`batch::prefix_viaducts_many`).
+    Prefix,
+}
 
-/// The work items in bundles: runs of consecutive direct one-case items whose `group` (the
-/// vehicle, and whether its load sharing is watched) is one and is not watched, at most
-/// [`BUNDLE`] each; every other item alone.
+impl Kind {
+    /// The kind of the work item `w`, if it can share a bundle.
+    fn of(w: &(Mode, Vec<&Case>, usize)) -> Option<Kind> {
+        match w {
+            (Mode::Superpose, _, 0) => Some(Kind::Superpose),
+            (Mode::Direct, cs, 0) if cs.len() == 1 => Some(Kind::Direct),
+            (Mode::Direct, _, n_max) if *n_max > 0 => Some(Kind::Prefix),
+            _ => None,
+        }
+    }
+
+    /// How much of a bundle's [`room`](Kind::room) the item `w` takes.
+    fn size(self, w: &(Mode, Vec<&Case>, usize)) -> usize {
+        match self {
+            Kind::Direct | Kind::Prefix => 1,
+            Kind::Superpose => {
+                let sc: Vec<_> = w.1.iter().map(|c| c.scenario.clone()).collect();
+                cost(&sc, Mode::Superpose).0
+            }
+        }
+    }
+
+    /// Most of a bundle: sixteen crossings (four lanes refilled three times, enough to keep
+    /// the lanes full as crossings of different lengths end, few enough to spread a sweep's
+    /// work over the threads), or four long crossings of prefix viaducts, one a lane, whose
+    /// branches take the lanes as they come.
+    fn room(self) -> usize {
+        match self {
+            Kind::Direct | Kind::Superpose => 16,
+            Kind::Prefix => 4,
+        }
+    }
+}
+
+/// The work items in bundles: runs of consecutive items of one [`Kind`] whose `group` (the
+/// vehicle, and whether its load sharing is watched) is one and is not watched, as many as
+/// the kind's room takes (an item bigger than it alone); every other item alone.
 fn bundle<K: PartialEq>(
     work: &[(Mode, Vec<&Case>, usize)],
     group: impl Fn(&Scenario) -> (K, bool),
 ) -> Vec<std::ops::Range<usize>> {
-    let single = |w: &(Mode, Vec<&Case>, usize)| {
+    let kind = |w: &(Mode, Vec<&Case>, usize)| {
         let (_, watched) = group(&w.1[0].scenario);
-        w.0 == Mode::Direct && w.2 == 0 && w.1.len() == 1 && !watched
+        Kind::of(w).filter(|_| !watched)
     };
     let mut out: Vec<std::ops::Range<usize>> = Vec::new();
+    // The kind of the last bundle and the room it has used.
+    let mut used = 0;
     for (i, w) in work.iter().enumerate() {
+        let k = kind(w);
         let joins = out.last().is_some_and(|b| {
             let prev = &work[b.end - 1];
             b.end == i
-                && b.len() < BUNDLE
-                && single(prev)
-                && single(w)
+                && k.is_some()
+                && kind(prev) == k
+                && k.is_some_and(|k| used + k.size(w) <= k.room())
                 && group(&prev.1[0].scenario).0 == group(&w.1[0].scenario).0
         });
+        let size = k.map_or(0, |k| k.size(w));
         match out.last_mut() {
-            Some(b) if joins => b.end = i + 1,
-            _ => out.push(i..i + 1),
+            Some(b) if joins => {
+                b.end = i + 1;
+                used += size;
+            }
+            _ => {
+                out.push(i..i + 1);
+                used = size;
+            }
         }
     }
     out
 }
 
-/// A bundle of one-case direct items of one vehicle, their crossings stepped together.
+/// A bundle of items of one [`Kind`] and one vehicle, their crossings stepped together.
 fn run_bundle(
     items: &[(Mode, Vec<&Case>, usize)],
     v: &LinearVehicle,
 ) -> Vec<Result<ItemResult, BatchError>> {
-    let scenarios: Vec<&Scenario> = items.iter().map(|(_, cs, _)| &cs[0].scenario).collect();
-    let crossed = crate::study::batch::direct_many(&scenarios, v);
-    items
-        .iter()
-        .zip(crossed)
-        .map(|((mode, cs, n_max), r)| {
-            let r = r?;
-            Ok(item_result(
-                *mode,
-                cs,
-                *n_max,
-                r.dt,
-                vec![r.span_results],
-                vec![r.torsion],
-            ))
-        })
+    match Kind::of(&items[0]) {
+        Some(Kind::Direct) => {
+            let scenarios: Vec<&Scenario> =
+                items.iter().map(|(_, cs, _)| &cs[0].scenario).collect();
+            let crossed = crate::study::batch::direct_many(&scenarios, v);
+            items
+                .iter()
+                .zip(crossed)
+                .map(|((mode, cs, n_max), r)| {
+                    let r = r?;
+                    Ok(item_result(
+                        *mode,
+                        cs,
+                        *n_max,
+                        r.dt,
+                        vec![r.span_results],
+                        vec![r.torsion],
+                    ))
+                })
+                .collect()
+        }
+        Some(Kind::Superpose) => {
+            let groups: Vec<Vec<Scenario>> = (items.iter())
+                .map(|(_, cs, _)| cs.iter().map(|c| c.scenario.clone()).collect())
+                .collect();
+            let groups: Vec<&[Scenario]> = groups.iter().map(Vec::as_slice).collect();
+            let crossed = superpose_many(&groups, v, Stepping::Lanes);
+            (items.iter().zip(crossed))
+                .map(|((mode, cs, n_max), g)| {
+                    let g = g?;
+                    Ok(item_result(
+                        *mode,
+                        cs,
+                        *n_max,
+                        g.dt,
+                        g.case_results,
+                        Vec::new(),
+                    ))
+                })
+                .collect()
+        }
+        Some(Kind::Prefix) => {
+            let cells: Vec<(&Scenario, usize)> = (items.iter())
+                .map(|(_, cs, n_max)| (&cs[0].scenario, *n_max))
+                .collect();
+            let crossed = prefix_viaducts_many(&cells, v, Stepping::Lanes);
+            (items.iter().zip(crossed))
+                .map(|((mode, cs, n_max), g)| {
+                    let g = g?;
+                    let spans = prefix_cases(cs, &g);
+                    Ok(item_result(*mode, cs, *n_max, g.dt, spans, Vec::new()))
+                })
+                .collect()
+        }
+        None => unreachable!("bundles of more than one item have a kind"),
+    }
+}
+
+/// The results of the cases `cs` from their prefix item's viaducts `g`.
+fn prefix_cases(cs: &[&Case], g: &GroupResult) -> Vec<Vec<crate::crossing::response::SpanResult>> {
+    cs.iter()
+        .map(|c| g.case_results[c.scenario.spans - 1].clone())
         .collect()
 }
 
