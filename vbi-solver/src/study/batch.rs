@@ -21,6 +21,16 @@
 //!
 //! Groups with no more cases than components are run directly ([`crate::crossing::response::cross`]),
 //! which keeps the solver's retirement of spans the vehicle has left.
+//!
+//! The crossings here run in SIMD lanes (`study::lanes`, four crossings of one shape a
+//! [`Lockstep`](crate::crossing::integrate::Lockstep)): a group's component crossings, and
+//! with [`superpose_many`] those of several groups of one vehicle; the long crossing of
+//! [`prefix_viaducts`], its branches as they leave it, and with [`prefix_viaducts_many`] the
+//! long crossings of several items side by side. This is exact, not an approximation: a
+//! crossing in a lane is bit for bit its own [`FastStepper`] stepped alone, and each crossing's
+//! histories or peaks are recorded from its own states only, so the results equal those of
+//! [`Stepping::Alone`] to the last bit (test
+//! `superposed_groups_and_prefix_viaducts_in_lanes_are_their_steppers_alone`).
 
 // Numeric kernels index parallel arrays with one loop variable.
 #![allow(clippy::needless_range_loop)]
