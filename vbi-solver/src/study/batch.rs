@@ -197,20 +197,15 @@ pub fn run_group(
     vehicle: &LinearVehicle,
     mode: Mode,
 ) -> Result<GroupResult, BatchError> {
-    let Some(first) = cases.first() else {
+    if cases.is_empty() {
         return Ok(GroupResult {
             dt: 0.0,
             case_results: Vec::new(),
         });
-    };
-    let key = group_key(first);
-    if cases.iter().any(|c| group_key(c) != key) {
-        return Err(BatchError::Mismatch(
-            "cases differ in more than hog height and seed".into(),
-        ));
     }
     match mode {
         Mode::Direct => {
+            same_group(cases)?;
             let mut dt = 0.0;
             let mut spans = Vec::with_capacity(cases.len());
             for c in cases {
@@ -227,6 +222,17 @@ pub fn run_group(
             .pop()
             .expect("a result per group"),
     }
+}
+
+/// Refuse `cases` that do not share [`group_key`].
+fn same_group(cases: &[Scenario]) -> Result<(), BatchError> {
+    let key = cases.first().map(group_key);
+    if cases.iter().any(|c| Some(group_key(c)) != key) {
+        return Err(BatchError::Mismatch(
+            "cases differ in more than hog height and seed".into(),
+        ));
+    }
+    Ok(())
 }
 
 /// Midspan histories of one component crossing: `m[k * n + step]` for span `k` of `n` steps.
@@ -288,12 +294,7 @@ fn superposition<'c>(
     let Some(first) = cases.first() else {
         return Err(BatchError::Mismatch("a group without cases".into()));
     };
-    let key = group_key(first);
-    if cases.iter().any(|c| group_key(c) != key) {
-        return Err(BatchError::Mismatch(
-            "cases differ in more than hog height and seed".into(),
-        ));
-    }
+    same_group(cases)?;
     if !cases.iter().all(|c| batchable(c) && uniform_hog(c)) {
         return Err(BatchError::Mismatch(
             "superposition needs sine hogs of one height on every span".into(),
