@@ -4,6 +4,7 @@
 
 pub mod batch;
 mod definition;
+mod lanes;
 pub mod stock;
 pub mod sweep;
 
