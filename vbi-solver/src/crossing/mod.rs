@@ -5,6 +5,7 @@ pub mod coupling;
 pub mod history;
 pub mod inertia;
 pub mod integrate;
+pub(crate) mod lane_runs;
 pub mod load_sharing;
 pub mod reactions;
 pub mod response;

@@ -26,8 +26,9 @@ use crate::crossing::coupling::CoupledSystem;
 pub use crate::crossing::history::{History, Midspan};
 use crate::crossing::history::{Layout, Observer, PROGRESS_EVERY, Sample, Unobserved};
 use crate::crossing::integrate::{
-    FastStepper, IntegrationError, LOCKSTEP_WIDTH, Lockstep, Newmark, State, Stepper, default_dt,
+    FastStepper, IntegrationError, Newmark, State, Stepper, default_dt,
 };
+use crate::crossing::lane_runs::{Run, Stepping, step_all};
 use crate::crossing::static_search::{self, golden};
 use crate::crossing::torsion::{SpanTorsion, TorsionPeaks, TwistProbes};
 use crate::crossing::traffic::Direction;
@@ -626,141 +627,65 @@ pub fn cross(sys: &CoupledSystem, opts: &CrossingOptions) -> Result<Crossing, In
     run(sys, &mut stepper, opts)
 }
 
-/// Crossings of several systems: those a [`Lockstep`] lane takes
-/// ([`FastStepper::lockstep_ready`]) stepped together, [`LOCKSTEP_WIDTH`] at a time, the others
-/// one at a time as [`cross`] runs them; the results in the order of `cases`. A lane is its
-/// own crossing's `FastStepper` and records it as [`cross`] does, so every result is bit for bit
-/// the one [`cross`] gives (the test `lockstep_crossings_are_the_crossings_run_alone`), and
-/// does not depend on which crossings share the lanes.
+/// Crossings of several systems: those a [`Lockstep`](crate::crossing::integrate::Lockstep)
+/// lane takes ([`FastStepper::lockstep_ready`]) stepped together, four at a time, the others
+/// one at a time as [`cross`] runs them; the results in the order of `cases`. A lane is its own
+/// crossing's `FastStepper` and records it as [`cross`] does, so every result is bit for bit the
+/// one [`cross`] gives (the test `lockstep_crossings_are_the_crossings_run_alone`), and does not
+/// depend on which crossings share the lanes.
 pub fn cross_lockstep(
     cases: &[(&CoupledSystem, &CrossingOptions)],
 ) -> Vec<Result<Crossing, IntegrationError>> {
+    /// A crossing in the lanes: its case and what it has recorded.
+    struct Laned<'a> {
+        case: usize,
+        rec: Recorder<'a>,
+    }
     let mut out: Vec<Option<Result<Crossing, IntegrationError>>> =
         (0..cases.len()).map(|_| None).collect();
-    let mut ready = Vec::new();
-    for (k, &(sys, opts)) in cases.iter().enumerate() {
+    let mut runs = Vec::new();
+    for (case, &(sys, opts)) in cases.iter().enumerate() {
         let dt = opts.dt.unwrap_or_else(|| default_dt(sys));
         match FastStepper::new(sys, opts.newmark, dt) {
-            Err(e) => out[k] = Some(Err(e)),
-            Ok(f) if !opts.history && f.lockstep_ready() => ready.push((k, f)),
-            Ok(mut f) => out[k] = Some(run(sys, &mut f, opts)),
+            Err(e) => out[case] = Some(Err(e)),
+            Ok(f) if !opts.history && f.lockstep_ready() => {
+                let mut rec = Recorder::new(sys, opts.static_method, false, None);
+                rec.record(&f.state(), &mut Unobserved)
+                    .expect("an unobserved record");
+                let end = (sys.duration() / dt).ceil() as usize;
+                runs.push(Run {
+                    stepper: f,
+                    end,
+                    tag: Laned { case, rec },
+                });
+            }
+            Ok(mut f) => out[case] = Some(run(sys, &mut f, opts)),
         }
     }
-    // The first crossing waiting sets a lockstep's shape; those of its shape take its lanes.
-    while let Some((_, first)) = ready.first() {
-        let mut lock = Lockstep::like(first).expect("a ready stepper takes a lane");
-        let (mine, rest): (Vec<_>, Vec<_>) = ready.into_iter().partition(|(_, f)| lock.fits(f));
-        ready = rest;
-        run_lanes(&mut lock, mine, cases, &mut out);
+    // As `drive` records a run without histories: every instant, and spans retired.
+    let mut to_retire = Vec::new();
+    let mut watch = |t: &mut Laned<'_>, f: &mut FastStepper<'_>, _: &mut Vec<_>| {
+        let st = f.state();
+        t.rec
+            .record(&st, &mut Unobserved)
+            .expect("an unobserved record");
+        t.rec.retirements(&st, &mut to_retire);
+        for b in to_retire.drain(..) {
+            f.retire_block(b);
+        }
+        Ok(())
+    };
+    for (t, r) in step_all(runs, Stepping::Lanes, &mut watch) {
+        let (sys, opts) = cases[t.case];
+        let dt = opts.dt.unwrap_or_else(|| default_dt(sys));
+        let steps = (sys.duration() / dt).ceil() as usize;
+        let statics = span_statics(sys, opts.static_method);
+        // Lanes take glued tyres only, which report no time in the air.
+        out[t.case] = Some(r.map(|()| t.rec.finish(&statics, dt, steps, None)));
     }
     out.into_iter()
         .map(|r| r.expect("every case was crossed"))
         .collect()
-}
-
-/// One crossing in a lane: its case, its recorder and the steps of its run.
-struct Lane<'a> {
-    case: usize,
-    rec: Recorder<'a>,
-    steps: usize,
-}
-
-/// Fewest crossings that step faster in lanes than one after the other (`vbi bench lanes`:
-/// two crossings in lanes took 1.1 times their time one after the other, three 0.88 times,
-/// four 0.76 times: an empty lane costs as much as a full one).
-const LANES_PAY_FROM: usize = 3;
-
-/// Finish a crossing taken out of its lane by its own stepper, recording as the lanes do.
-fn alone(f: &mut FastStepper<'_>, lane: &mut Lane<'_>) -> Result<(), IntegrationError> {
-    let mut to_retire = Vec::new();
-    while f.state().step < lane.steps {
-        f.step()?;
-        let st = f.state();
-        lane.rec
-            .record(&st, &mut Unobserved)
-            .expect("an unobserved record");
-        lane.rec.retirements(&st, &mut to_retire);
-        for b in to_retire.drain(..) {
-            f.retire_block(b);
-        }
-    }
-    Ok(())
-}
-
-/// Cross the `queue` in the lanes of `lock`, a crossing taking the lane the last one left.
-fn run_lanes<'s>(
-    lock: &mut Lockstep<'s>,
-    mut queue: Vec<(usize, FastStepper<'s>)>,
-    cases: &[(&'s CoupledSystem, &CrossingOptions)],
-    out: &mut [Option<Result<Crossing, IntegrationError>>],
-) {
-    // Without an observer that records, recording cannot fail.
-    let quiet = |r: Result<(), CrossError>| r.expect("an unobserved record");
-    let finish = |rec: Recorder<'_>, f: &FastStepper<'_>, case: usize, steps: usize| {
-        let (sys, opts) = cases[case];
-        let statics = span_statics(sys, opts.static_method);
-        rec.finish(&statics, f.dt(), steps, &f.state())
-    };
-    queue.reverse();
-    let mut lanes: Vec<Option<Lane<'s>>> = (0..LOCKSTEP_WIDTH).map(|_| None).collect();
-    let mut to_retire = Vec::new();
-    loop {
-        for (l, lane) in lanes.iter_mut().enumerate() {
-            while lane.is_none() {
-                let Some((case, f)) = queue.pop() else { break };
-                let (sys, opts) = cases[case];
-                let mut rec = Recorder::new(sys, opts.static_method, false, None);
-                quiet(rec.record(&f.state(), &mut Unobserved));
-                let steps = (sys.duration() / f.dt()).ceil() as usize;
-                if f.state().step >= steps {
-                    out[case] = Some(Ok(finish(rec, &f, case, steps)));
-                    continue;
-                }
-                lock.load(l, f);
-                *lane = Some(Lane { case, rec, steps });
-            }
-        }
-        if lock.is_empty() {
-            return;
-        }
-        // Fewer crossings than pay for the lanes (the last of a queue, or a short one): each
-        // goes on alone from where it stands, the same stepper, so the same numbers.
-        let occupied = lanes.iter().filter(|l| l.is_some()).count();
-        if queue.is_empty() && occupied < LANES_PAY_FROM {
-            for (l, slot) in lanes.iter_mut().enumerate() {
-                let Some(mut lane) = slot.take() else {
-                    continue;
-                };
-                let mut f = lock.take(l).expect("a lane with a crossing");
-                let done = alone(&mut f, &mut lane);
-                out[lane.case] = Some(done.map(|()| finish(lane.rec, &f, lane.case, lane.steps)));
-            }
-            return;
-        }
-        let stepped = lock.step();
-        for (l, (slot, res)) in lanes.iter_mut().zip(stepped).enumerate() {
-            let Some(lane) = slot.as_mut() else { continue };
-            if let Err(e) = res {
-                out[lane.case] = Some(Err(e));
-                lock.take(l);
-                *slot = None;
-                continue;
-            }
-            let f = lock.lane_mut(l).expect("a lane with a crossing");
-            let st = f.state();
-            quiet(lane.rec.record(&st, &mut Unobserved));
-            lane.rec.retirements(&st, &mut to_retire);
-            let done = st.step == lane.steps;
-            for b in to_retire.drain(..) {
-                f.retire_block(b);
-            }
-            if done {
-                let f = lock.take(l).expect("a lane with a crossing");
-                let lane = slot.take().expect("a lane with a crossing");
-                out[lane.case] = Some(Ok(finish(lane.rec, &f, lane.case, lane.steps)));
-            }
-        }
-    }
 }
 
 /// [`cross`] watched by `obs` (histories streamed to it, progress), without in-memory
@@ -1094,8 +1019,14 @@ impl<'a> Recorder<'a> {
     }
 
     /// The crossing's result, from the peaks recorded, the spans' static peaks `statics`, and
-    /// the final state `end` (the tyres' time in the air).
-    fn finish(self, statics: &[(f64, f64)], dt: f64, steps: usize, end: &State<'_>) -> Crossing {
+    /// the tyres' time in the air at the end (`air`, needed with separating tyres).
+    fn finish(
+        self,
+        statics: &[(f64, f64)],
+        dt: f64,
+        steps: usize,
+        air: Option<&[f64]>,
+    ) -> Crossing {
         let sys = self.sys;
         let pk = &self.pk;
         let (max_m, max_y, max_a) = (&pk.moment, &pk.deflection, &pk.acceleration);
@@ -1128,7 +1059,9 @@ impl<'a> Recorder<'a> {
                 min_force_n: pk.force_min[i],
                 max_force_n: pk.force_max[i],
                 lift_off: !separating && pk.force_min[i] < 0.0,
-                time_in_air_s: separating.then(|| end.tyre_air_time[i]),
+                time_in_air_s: separating.then(|| {
+                    air.expect("a run of separating tyres reports its time in the air")[i]
+                }),
             })
             .collect();
         let torsion = match (&self.twist, &pk.torsion) {
@@ -1198,5 +1131,5 @@ fn drive<S: Stepper + ?Sized>(
         Some(s) => s.get()[..ns].to_vec(),
         None => span_statics(sys, static_method),
     };
-    Ok(rec.finish(&statics, dt, steps, &stepper.state()))
+    Ok(rec.finish(&statics, dt, steps, Some(stepper.state().tyre_air_time)))
 }

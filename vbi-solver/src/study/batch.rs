@@ -40,13 +40,13 @@ use kane_core::numeric::LinearVehicle;
 use crate::bridge::profile::{Hog, RoadProfile, Roughness};
 use crate::crossing::coupling::CoupledSystem;
 use crate::crossing::integrate::{FastStepper, IntegrationError, State, Stepper, default_dt};
+pub use crate::crossing::lane_runs::Stepping;
+use crate::crossing::lane_runs::{Run, step_all};
 use crate::crossing::response::{
     Crossing, CrossingOptions, Midspan, MidspanProbes, SpanResult, cross, cross_lockstep,
     static_peaks,
 };
 use crate::crossing::scenario::{Scenario, ScenarioError};
-pub use crate::study::lanes::Stepping;
-use crate::study::lanes::{Run, step_all};
 
 /// Why a batch failed.
 #[derive(Debug, thiserror::Error)]
@@ -405,7 +405,7 @@ pub fn superpose_many(
         }
         runs.extend(mine);
     }
-    let mut watch = |t: &mut (usize, usize, Histories), f: &FastStepper<'_>, _: &mut Vec<_>| {
+    let mut watch = |t: &mut (usize, usize, Histories), f: &mut FastStepper<'_>, _: &mut Vec<_>| {
         t.2.put(&probes[t.0][t.1], &f.state());
         Ok(())
     };
@@ -700,7 +700,7 @@ pub fn prefix_viaducts_many(
             Err(e) => failed[i] = Some(e),
         }
     }
-    let mut watch = |run: &mut PrefixRun, f: &FastStepper<'_>, born: &mut Vec<_>| {
+    let mut watch = |run: &mut PrefixRun, f: &mut FastStepper<'_>, born: &mut Vec<_>| {
         let Ok(p) = &parts[run.item] else {
             unreachable!("only items that start run")
         };

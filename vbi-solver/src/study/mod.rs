@@ -4,7 +4,6 @@
 
 pub mod batch;
 mod definition;
-mod lanes;
 pub mod stock;
 pub mod sweep;
 

@@ -1,9 +1,10 @@
-//! Crossings of a study stepped together in SIMD lanes ([`Lockstep`]), each watched after
-//! every step by whoever owns it, and free to branch new crossings off its state.
+//! Many crossings stepped together in SIMD lanes ([`Lockstep`]), each watched after every
+//! step by whoever owns it (its peaks, its histories, its spans to retire), and free to branch
+//! new crossings off its state.
 //!
-//! Why: superposition's component crossings and the prefix viaducts' long crossings and their
-//! branches are many crossings of one shape (one vehicle, the same spans), which four lanes
-//! step for about the cost of fewer. A crossing in a lane is bit for bit its own
+//! Why: a sweep's direct crossings, superposition's component crossings and the prefix
+//! viaducts' long crossings and their branches are many crossings of one shape (one vehicle,
+//! the same kind of spans), which four lanes step for about the cost of three. A crossing in a lane is bit for bit its own
 //! [`FastStepper`] stepped alone (the lockstep's contract), and each one's watcher sees only
 //! its own states, so what a study computes from them does not depend on the [`Stepping`].
 
@@ -30,9 +31,15 @@ pub(crate) struct Run<'s, T> {
 }
 
 /// What a crossing's watcher does after each step: record the stepper's state into the tag,
-/// and push any crossing branched off it.
-pub(crate) type Watch<'w, 's, T> =
-    dyn FnMut(&mut T, &FastStepper<'s>, &mut Vec<Run<'s, T>>) -> Result<(), IntegrationError> + 'w;
+/// retire the stepper's spans it no longer needs, and push any crossing branched off it.
+pub(crate) type Watch<'w, 's, T> = dyn FnMut(&mut T, &mut FastStepper<'s>, &mut Vec<Run<'s, T>>) -> Result<(), IntegrationError>
+    + 'w;
+
+/// Fewest crossings that step faster in lanes than one after the other (`vbi bench lanes`:
+/// two crossings in lanes took 1.1 times their time one after the other, three 0.88 times,
+/// four 0.76 times: an empty lane costs as much as a full one). Fewer left in the lanes, with
+/// none queued to join them, go on alone (the same steppers, so the same numbers).
+const LANES_PAY_FROM: usize = 3;
 
 /// Step every run (and every run branched off one) to its end, calling `watch` after each
 /// step (not at the state a run starts from). Returns each run's tag with its outcome, in the
@@ -108,12 +115,25 @@ fn in_lanes<'s, T>(
         if lock.is_empty() {
             return;
         }
+        let occupied = lanes.iter().filter(|l| l.is_some()).count();
+        if occupied < LANES_PAY_FROM && !queue.iter().any(|r| lock.fits(&r.stepper)) {
+            for (l, slot) in lanes.iter_mut().enumerate() {
+                let Some((mut tag, end)) = slot.take() else {
+                    continue;
+                };
+                let mut f = lock.take(l).expect("a lane with a crossing");
+                let r = alone(&mut f, end, &mut tag, watch, &mut born);
+                queue.extend(born.drain(..));
+                done.push((tag, r));
+            }
+            return;
+        }
         let stepped = lock.step();
         for (l, (slot, res)) in lanes.iter_mut().zip(stepped).enumerate() {
             let Some((tag, end)) = slot.as_mut() else {
                 continue;
             };
-            let f = lock.lane(l).expect("a lane with a crossing");
+            let f = lock.lane_mut(l).expect("a lane with a crossing");
             let r = res.and_then(|()| watch(tag, f, &mut born));
             let ended = f.state().step >= *end;
             queue.extend(born.drain(..));
