@@ -35,11 +35,12 @@ pub(crate) struct Run<'s, T> {
 pub(crate) type Watch<'w, 's, T> = dyn FnMut(&mut T, &mut FastStepper<'s>, &mut Vec<Run<'s, T>>) -> Result<(), IntegrationError>
     + 'w;
 
-/// Fewest crossings that step faster in lanes than one after the other (`vbi bench lanes`:
-/// two crossings in lanes took 1.1 times their time one after the other, three 0.88 times,
-/// four 0.76 times: an empty lane costs as much as a full one). Fewer left in the lanes, with
-/// none queued to join them, go on alone (the same steppers, so the same numbers).
-const LANES_PAY_FROM: usize = 3;
+/// Fewest crossings that step faster in lanes than one after the other: only full lanes pay
+/// (`vbi bench lanes`, the B-double over 3 spans: four crossings in lanes took 0.86 of their
+/// time one after the other, three 1.02, and an empty lane costs as much as a full one). Fewer
+/// left in the lanes, with none queued to join them, go on alone (the same steppers, so the
+/// same numbers).
+const LANES_PAY_FROM: usize = 4;
 
 /// Step every run (and every run branched off one) to its end, calling `watch` after each
 /// step (not at the state a run starts from). Returns each run's tag with its outcome, in the

@@ -153,9 +153,10 @@ fn only_crossings_of_the_lanes_form_take_a_lane() {
 
 #[test]
 fn lockstep_crossings_are_the_crossings_run_alone() {
-    // Seven crossings of two shapes (the B-double's and SA5's lanes), with one that takes no
-    // lane (unequal spans) and one with histories: each result, spans and tyres, must be the
-    // one `cross` gives alone, to the bit (`==` on every number), in the order given.
+    // Nine crossings of two shapes (five B-doubles fill the four lanes and refill one; two SA5s
+    // are too few for lanes and go alone), with one that takes no lane (unequal spans) and one
+    // with histories: each result, spans and tyres, must be the one `cross` gives alone, to
+    // the bit (`==` on every number), in the order given.
     use vbi_solver::crossing::response::{CrossingOptions, cross, cross_lockstep};
     let sa5 = |kmh: f64| {
         let v = Viaduct::new(&vec![common::paper_span(10, 0.02); 2], 8.0, 5.0).unwrap();
@@ -177,6 +178,8 @@ fn lockstep_crossings_are_the_crossings_run_alone() {
         system(4, 12.0, 0.015, 0.03, Some(IsoClass::C), 80.0),
         sa5(110.0),
         system(2, 28.0, 0.005, 0.0, None, 117.0),
+        system(1, 28.0, 0.02, 0.07, Some(IsoClass::B), 45.0),
+        system(15, 28.0, 0.02, 0.07, None, 80.0),
     ];
     let plain = CrossingOptions::default();
     let history = CrossingOptions {
@@ -188,7 +191,7 @@ fn lockstep_crossings_are_the_crossings_run_alone() {
         .enumerate()
         .map(|(k, s)| (s, if k == 2 { &history } else { &plain }))
         .collect();
-    // All but the unequal spans and the history take lanes: five, in two shapes.
+    // All but the unequal spans and the history can take lanes: seven, in two shapes.
     let laned = cases
         .iter()
         .filter(|(s, o)| {
@@ -198,7 +201,7 @@ fn lockstep_crossings_are_the_crossings_run_alone() {
                     .lockstep_ready()
         })
         .count();
-    assert_eq!(laned, 5);
+    assert_eq!(laned, 7);
     let together = cross_lockstep(&cases);
     assert_eq!(together.len(), cases.len());
     for (k, (&(sys, opts), got)) in cases.iter().zip(&together).enumerate() {

@@ -1050,12 +1050,14 @@ fn superposed_groups_and_prefix_viaducts_in_lanes_are_their_steppers_alone() {
         seed: 5,
         ..Scenario::default()
     };
+    // Four long crossings fill the lanes (fewer would go on alone until their branches join).
     let cells = [
         cell(130.0, None),
         cell(100.0, Some(IsoClass::B)),
         cell(80.0, None),
+        cell(115.0, Some(IsoClass::C)),
     ];
-    let items: Vec<(&Scenario, usize)> = cells.iter().zip([4, 5, 3]).collect();
+    let items: Vec<(&Scenario, usize)> = cells.iter().zip([4, 5, 3, 4]).collect();
     let lanes = prefix_viaducts_many(&items, &v, Stepping::Lanes);
     let alone = prefix_viaducts_many(&items, &v, Stepping::Alone);
     for (k, (a, b)) in lanes.iter().zip(&alone).enumerate() {
