@@ -519,6 +519,23 @@ pub struct SpanResult {
     pub max_abs_acceleration: f64,
 }
 
+impl SpanResult {
+    /// Span `index`'s result from its peaks `(moment, downward deflection, |acceleration|)`
+    /// and its static peaks `(moment, deflection)`.
+    pub fn from_peaks(index: usize, (mm, my, ma): (f64, f64, f64), (ms, ys): (f64, f64)) -> Self {
+        SpanResult {
+            index,
+            daf: mm / ms,
+            daf_deflection: my / ys,
+            max_total_moment_nm: mm,
+            max_static_moment_nm: ms,
+            max_total_deflection_m: my,
+            max_static_deflection_m: ys,
+            max_abs_acceleration: ma,
+        }
+    }
+}
+
 /// Options of a crossing.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct CrossingOptions {
@@ -1031,19 +1048,7 @@ impl<'a> Recorder<'a> {
         let pk = &self.pk;
         let (max_m, max_y, max_a) = (&pk.moment, &pk.deflection, &pk.acceleration);
         let spans = (0..max_m.len())
-            .map(|k| {
-                let (ms, ys) = statics[k];
-                SpanResult {
-                    index: k + 1,
-                    daf: max_m[k] / ms,
-                    daf_deflection: max_y[k] / ys,
-                    max_total_moment_nm: max_m[k],
-                    max_static_moment_nm: ms,
-                    max_total_deflection_m: max_y[k],
-                    max_static_deflection_m: ys,
-                    max_abs_acceleration: max_a[k],
-                }
-            })
+            .map(|k| SpanResult::from_peaks(k + 1, (max_m[k], max_y[k], max_a[k]), statics[k]))
             .collect();
         let separating = sys.contact == crate::crossing::coupling::Contact::Separating;
         let tyres = sys

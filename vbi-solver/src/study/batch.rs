@@ -490,17 +490,7 @@ fn combine(p: &Superposition<'_>, h: &[Histories]) -> GroupResult {
                 my = my.max(-y);
                 ma = ma.max(a.abs());
             }
-            let (ms, ys) = statics[k];
-            spans.push(SpanResult {
-                index: k + 1,
-                daf: mm / ms,
-                daf_deflection: my / ys,
-                max_total_moment_nm: mm,
-                max_static_moment_nm: ms,
-                max_total_deflection_m: my,
-                max_static_deflection_m: ys,
-                max_abs_acceleration: ma,
-            });
+            spans.push(SpanResult::from_peaks(k + 1, (mm, my, ma), statics[k]));
         }
         out.push(spans);
     }
@@ -644,18 +634,8 @@ impl Prefix {
 
     /// The per-span results of a viaduct from its run's peaks.
     fn result(&self, peaks: &[(f64, f64, f64)]) -> Vec<SpanResult> {
-        let (ms, ys) = self.statics;
         (peaks.iter().enumerate())
-            .map(|(k, &(mm, my, ma))| SpanResult {
-                index: k + 1,
-                daf: mm / ms,
-                daf_deflection: my / ys,
-                max_total_moment_nm: mm,
-                max_static_moment_nm: ms,
-                max_total_deflection_m: my,
-                max_static_deflection_m: ys,
-                max_abs_acceleration: ma,
-            })
+            .map(|(k, &p)| SpanResult::from_peaks(k + 1, p, self.statics))
             .collect()
     }
 }

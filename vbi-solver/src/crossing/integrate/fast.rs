@@ -473,21 +473,7 @@ impl<'s> FastStepper<'s> {
 
     /// The Newmark constants of the predictor and corrector at the current step.
     fn newmark_range(&self) -> NewmarkRange {
-        let Consts {
-            dt,
-            beta,
-            gamma,
-            a0,
-            a1,
-        } = self.st.c;
-        NewmarkRange {
-            dt,
-            cu: (0.5 - beta) * dt * dt,
-            cv: (1.0 - gamma) * dt,
-            a0,
-            a1,
-            gdt: gamma * dt,
-        }
+        NewmarkRange::new(&self.st.c)
     }
 
     /// Start the lanes afresh (their order is a function of the state: only the sort's work
@@ -618,6 +604,18 @@ struct NewmarkRange {
 }
 
 impl NewmarkRange {
+    fn new(c: &Consts) -> NewmarkRange {
+        let dt = c.dt;
+        NewmarkRange {
+            dt,
+            cu: (0.5 - c.beta) * dt * dt,
+            cv: (1.0 - c.gamma) * dt,
+            a0: c.a0,
+            a1: c.a1,
+            gdt: c.gamma * dt,
+        }
+    }
+
     /// `u~ = u + dt v + cu a`, `v~ = v + cv a`, `y = a1 u~ - v~` on the entries `m` of the
     /// state `(u, v, a)`.
     #[inline(always)]
@@ -1098,13 +1096,7 @@ impl FastStepper<'_> {
         );
         let (order, rank) = (&order[..nt], &mut rank[..nt]);
         let block = *maxm * ntp;
-        let Consts {
-            dt,
-            beta,
-            gamma,
-            a0,
-            a1,
-        } = st.c;
+        let Consts { dt, a0, a1, .. } = st.c;
         let t1 = t_end.unwrap_or((st.step + 1) as f64 * dt);
         let via = &sys.viaduct;
         let nb = via.blocks.len();
@@ -1346,14 +1338,7 @@ impl FastStepper<'_> {
         // 2. Predictors u~ = u + dt v + (1/2 - beta) dt^2 a, v~ = v + (1 - gamma) dt a and
         //    y = a1 u~ - v~, on the vehicles and every active span; the free-oscillator part of
         //    the bridge solution gb = D^-1 (a0 u~ + C_b y).
-        let nmk = NewmarkRange {
-            dt,
-            cu: (0.5 - beta) * dt * dt,
-            cv: (1.0 - gamma) * dt,
-            a0,
-            a1,
-            gdt: gamma * dt,
-        };
+        let nmk = NewmarkRange::new(&st.c);
         for u in units.iter() {
             if u.live {
                 nmk.predict(u.dofs.clone(), (&st.u, &st.v, &st.a), ut, vt, yb);
