@@ -3,11 +3,14 @@
 //!
 //! Why: one crossing's step is a chain of small dense products (9 tyres, 13 vehicle DOFs, 10
 //! modes a span) and a 9 x 9 Cholesky whose square roots and divisions wait on each other;
-//! its kernels pad 9 tyres to 12 lanes and spend many of their instructions on bookkeeping.
-//! Crossings of the same shape (vehicle DOFs, tyres, modes a span) but of any speed, time
-//! step, road, hog, span length, span count and damping run the same instruction stream, so
-//! here each product and the factorization are done once for [`WIDTH`] crossings, value `l`
-//! of every vector belonging to crossing `l`.
+//! its kernels pad 9 tyres to 12 lanes. Crossings of the same shape (vehicle DOFs, tyres, modes
+//! a span) but of any speed, time step, road, hog, span length, span count and damping run the
+//! same instruction stream, so here each product and the factorization are done once for
+//! [`WIDTH`] crossings, value `l` of every vector belonging to crossing `l`: the padding and
+//! the latency chains are shared. What each lane still does on its own (its tyres' places and
+//! road, its spans' predictors and correctors, and, in the driver, its recording) is most of
+//! its step, so four crossings cost about three and a half (1.07-1.18 times faster on whole
+//! crossings, `vbi bench lanes`, docs/performance.md).
 //!
 //! Each lane's arithmetic is that of [`FastStepper::advance`] on its own crossing, operation
 //! for operation: the same products summed in the same order, with exact zeros where that step
@@ -272,8 +275,8 @@ impl<'s> Lockstep<'s> {
                 v.resize(slots * m, ZERO);
             }
         }
-        // The window's free-oscillator parts; zero on a slot past the
-        // lane's last span or not yet reached (no tyre there: nothing loads it).
+        // The window's free-oscillator parts; zero on a slot past the lane's last span or not
+        // yet reached (no tyre there: nothing loads it).
         for l in 0..WIDTH {
             let lo = self.low[l];
             let f = self.lanes[l].as_ref();
