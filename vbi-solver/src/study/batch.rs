@@ -22,7 +22,7 @@
 //! Groups with no more cases than components are run directly ([`crate::crossing::response::cross`]),
 //! which keeps the solver's retirement of spans the vehicle has left.
 //!
-//! The crossings here run in SIMD lanes (`study::lanes`, four crossings of one shape a
+//! The crossings here run in SIMD lanes (`crossing::lane_runs`, four crossings of one shape a
 //! [`Lockstep`](crate::crossing::integrate::Lockstep)): a group's component crossings, and
 //! with [`superpose_many`] those of several groups of one vehicle; the long crossing of
 //! [`prefix_viaducts`], its branches as they leave it, and with [`prefix_viaducts_many`] the
