@@ -653,9 +653,11 @@ pub fn cross(sys: &CoupledSystem, opts: &CrossingOptions) -> Result<Crossing, In
 pub fn cross_lockstep(
     cases: &[(&CoupledSystem, &CrossingOptions)],
 ) -> Vec<Result<Crossing, IntegrationError>> {
-    /// A crossing in the lanes: its case and what it has recorded.
+    /// A crossing in the lanes: its case, time step and steps, and what it has recorded.
     struct Laned<'a> {
         case: usize,
+        dt: f64,
+        steps: usize,
         rec: Recorder<'a>,
     }
     let mut out: Vec<Option<Result<Crossing, IntegrationError>>> =
@@ -669,11 +671,16 @@ pub fn cross_lockstep(
                 let mut rec = Recorder::new(sys, opts.static_method, false, None);
                 rec.record(&f.state(), &mut Unobserved)
                     .expect("an unobserved record");
-                let end = (sys.duration() / dt).ceil() as usize;
+                let steps = (sys.duration() / dt).ceil() as usize;
                 runs.push(Run {
                     stepper: f,
-                    end,
-                    tag: Laned { case, rec },
+                    end: steps,
+                    tag: Laned {
+                        case,
+                        dt,
+                        steps,
+                        rec,
+                    },
                 });
             }
             Ok(mut f) => out[case] = Some(run(sys, &mut f, opts)),
@@ -694,11 +701,9 @@ pub fn cross_lockstep(
     };
     for (t, r) in step_all(runs, Stepping::Lanes, &mut watch) {
         let (sys, opts) = cases[t.case];
-        let dt = opts.dt.unwrap_or_else(|| default_dt(sys));
-        let steps = (sys.duration() / dt).ceil() as usize;
         let statics = span_statics(sys, opts.static_method);
         // Lanes take glued tyres only, which report no time in the air.
-        out[t.case] = Some(r.map(|()| t.rec.finish(&statics, dt, steps, None)));
+        out[t.case] = Some(r.map(|()| t.rec.finish(&statics, t.dt, t.steps, None)));
     }
     out.into_iter()
         .map(|r| r.expect("every case was crossed"))

@@ -836,15 +836,15 @@ fn bundle<K: PartialEq>(
     let mut used = 0;
     for (i, w) in work.iter().enumerate() {
         let k = kind(w);
-        let joins = out.last().is_some_and(|b| {
-            let prev = &work[b.end - 1];
-            b.end == i
-                && k.is_some()
-                && kind(prev) == k
-                && k.is_some_and(|k| used + k.size(w) <= k.room())
-                && group(&prev.1[0].scenario).0 == group(&w.1[0].scenario).0
-        });
         let size = k.map_or(0, |k| k.size(w));
+        // Every item ends the last bundle, so the one before this is the last bundle's last.
+        let joins = i > 0
+            && k.is_some_and(|k| {
+                let prev = &work[i - 1];
+                kind(prev) == Some(k)
+                    && used + size <= k.room()
+                    && group(&prev.1[0].scenario).0 == group(&w.1[0].scenario).0
+            });
         match out.last_mut() {
             Some(b) if joins => {
                 b.end = i + 1;
