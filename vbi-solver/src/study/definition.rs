@@ -625,83 +625,44 @@ impl Study {
         // The axes inside the bridge, vehicle and road, each value a change to the scenario,
         // in grid order (outermost first); hog and realization are innermost below.
         type Edit<'a> = Box<dyn Fn(&mut Scenario) + 'a>;
-        let mut inner: Vec<Vec<Edit<'_>>> = Vec::new();
-        inner.push(
-            spans
-                .iter()
-                .map(|&n| -> Edit<'_> {
+        // One axis: each value set on the scenario by `set` (an axis the study leaves out has
+        // the one value `None`, which changes nothing).
+        fn edits<'a, T: Copy + 'a>(
+            values: &[Option<T>],
+            set: impl Fn(&mut Scenario, T) + Copy + 'a,
+        ) -> Vec<Edit<'a>> {
+            (values.iter())
+                .map(|&x| -> Edit<'a> {
                     Box::new(move |s: &mut Scenario| {
-                        if let Some(n) = n {
-                            s.spans = n;
-                            s.span_lengths_m = None;
+                        if let Some(x) = x {
+                            set(s, x);
                         }
                     })
                 })
-                .collect(),
-        );
-        inner.push(
-            lengths
-                .iter()
-                .map(|&l| -> Edit<'_> {
-                    Box::new(move |s: &mut Scenario| {
-                        if let Some(l) = l {
-                            s.span_length_m = l;
-                            s.span_lengths_m = None;
-                        }
-                    })
-                })
-                .collect(),
-        );
-        inner.push(
-            dampings
-                .iter()
-                .map(|&z| -> Edit<'_> {
-                    Box::new(move |s: &mut Scenario| {
-                        if let Some(z) = z {
-                            s.damping_ratio = z;
-                            s.damping = None;
-                        }
-                    })
-                })
-                .collect(),
-        );
-        inner.push(
-            torsions
-                .iter()
-                .map(|&t| -> Edit<'_> {
-                    Box::new(move |s: &mut Scenario| {
-                        if let Some((gj, ip)) = t {
-                            s.torsional_rigidity_nm2 = Some(gj);
-                            s.polar_inertia_kg_m = Some(ip);
-                        }
-                    })
-                })
-                .collect(),
-        );
-        inner.push(
-            lanes
-                .iter()
-                .map(|&y| -> Edit<'_> { Box::new(move |s: &mut Scenario| s.lane_offset_m = y) })
-                .collect(),
-        );
-        inner.push(
-            speeds
-                .iter()
-                .map(|&v| -> Edit<'_> { Box::new(move |s: &mut Scenario| s.speed_kmh = v) })
-                .collect(),
-        );
-        inner.push(
-            platoons
-                .iter()
-                .map(|&p| -> Edit<'_> {
-                    Box::new(move |s: &mut Scenario| {
-                        if let Some(p) = p {
-                            s.platoon = Some(p);
-                        }
-                    })
-                })
-                .collect(),
-        );
+                .collect()
+        }
+        let every = |v: &[f64]| v.iter().map(|&x| Some(x)).collect::<Vec<_>>();
+        let inner: Vec<Vec<Edit<'_>>> = vec![
+            edits(&spans, |s, n| {
+                s.spans = n;
+                s.span_lengths_m = None;
+            }),
+            edits(&lengths, |s, l| {
+                s.span_length_m = l;
+                s.span_lengths_m = None;
+            }),
+            edits(&dampings, |s, z| {
+                s.damping_ratio = z;
+                s.damping = None;
+            }),
+            edits(&torsions, |s, (gj, ip)| {
+                s.torsional_rigidity_nm2 = Some(gj);
+                s.polar_inertia_kg_m = Some(ip);
+            }),
+            edits(&every(&lanes), |s, y| s.lane_offset_m = y),
+            edits(&every(&speeds), |s, v| s.speed_kmh = v),
+            edits(&platoons, |s, p| s.platoon = Some(p)),
+        ];
         // Every combination of the inner axes, the last fastest.
         let combos: usize = inner.iter().map(Vec::len).product();
         let mut out = Vec::with_capacity(count);
