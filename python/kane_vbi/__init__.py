@@ -219,9 +219,16 @@ def sweep(study, out, threads=None, keep_going=False):
     of study fields (``base`` scenario and axes, docs/studies.md) or a path to a RON study.
     The rows go to the CSV ``out`` with the command line's file rules (an existing file of the
     same study is resumed; another study's is refused); returns ``(rows, report)``, the rows
-    of the file as dicts (numbers converted) and what the sweep did."""
+    of the file as dicts (numbers converted) and what the sweep did. Cases on which a tyre
+    lifted off (their rows name the tyres in ``lift_off``; ``report["lifted_cases"]`` counts
+    them) are also told as a ``RuntimeWarning``, as ``vbi sweep`` tells them on stderr."""
     report = json.loads(_core.run_sweep(os.fspath(out), threads=threads,
                                         keep_going=keep_going, **_source(study, "study")))
+    if report["lifted_cases"]:
+        warnings.warn(
+            f"{os.fspath(out)}: on {report['lifted_cases']} case(s) a tyre lifted off the road "
+            "(column `lift_off` names the tyres): the linear model held it glued, so their "
+            "DAFs are not those of a real vehicle", RuntimeWarning, stacklevel=2)
     with open(out, newline="") as f:
         rows = [{k: _number(v) for k, v in row.items()}
                 for row in csv.DictReader(f)]

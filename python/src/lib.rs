@@ -440,6 +440,7 @@ fn run_sweep(
         "steps": r.steps,
         "rejected_rows": r.rejected_rows,
         "complete": r.complete,
+        "lifted_cases": r.lifted_cases,
     })
     .to_string())
 }

@@ -224,6 +224,19 @@ def test_sweep_rows_equal_the_command_line_s(tmp_path):
     assert_same(again, rows)
 
 
+def test_a_sweep_whose_tyres_lift_off_warns_and_flags_the_rows(tmp_path):
+    """`sa5` on a Class D road at 140 km/h pulls on the road with its glued tyres: the rows
+    name the tyres and the sweep warns; on a smooth road neither."""
+    study = {"name": "lift", "base": {"vehicle": "sa5", "spans": 1, "span_length_m": 16.0},
+             "speed_kmh": [140.0], "roughness": [None, "D"]}
+    with pytest.warns(RuntimeWarning, match=r"on 1 case\(s\) a tyre lifted off"):
+        rows, report = kane_vbi.sweep(study, tmp_path / "lift.csv")
+    assert report["lifted_cases"] == 1
+    flags = {r["roughness"]: (r["lift_off"], r["min_tyre_force_ratio"]) for r in rows}
+    assert flags["none"][0] == "" and flags["none"][1] > 0
+    assert "steer" in flags["D"][0] and flags["D"][1] < 0
+
+
 def test_an_output_that_cannot_be_written_is_an_output_error(tmp_path):
     study = tmp_path / "study.ron"
     study.write_text(STUDY)

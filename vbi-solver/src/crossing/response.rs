@@ -587,6 +587,32 @@ pub struct TyreForces {
     pub time_in_air_s: Option<f64>,
 }
 
+/// Every tyre's [`TyreForces`] of a crossing of `sys` from its least and largest force
+/// (`min`, `max`, N, the vehicle's tyre order) and, with separating tyres, its time in the air
+/// (`air`). One place decides what a lift-off is, for a crossing run alone and for one
+/// composed from superposed components or branched off a longer viaduct.
+pub(crate) fn tyre_forces(
+    sys: &CoupledSystem,
+    min: &[f64],
+    max: &[f64],
+    air: Option<&[f64]>,
+) -> Vec<TyreForces> {
+    let separating = sys.contact == crate::crossing::coupling::Contact::Separating;
+    (sys.vehicle.tyres.iter().enumerate())
+        .map(|(i, c)| TyreForces {
+            vehicle: sys.traffic.member_of(i).name.clone(),
+            vehicle_index: (sys.traffic.len() > 1).then(|| sys.traffic.tyre_member[i] + 1),
+            axle: c.axle.clone(),
+            static_load_n: c.static_load_n,
+            min_force_n: min[i],
+            max_force_n: max[i],
+            lift_off: !separating && min[i] < 0.0,
+            time_in_air_s: separating
+                .then(|| air.expect("a run of separating tyres reports its time in the air")[i]),
+        })
+        .collect()
+}
+
 /// Result of a crossing.
 #[derive(Clone, Debug)]
 pub struct Crossing {
@@ -1055,25 +1081,7 @@ impl<'a> Recorder<'a> {
         let spans = (0..max_m.len())
             .map(|k| SpanResult::from_peaks(k + 1, (max_m[k], max_y[k], max_a[k]), statics[k]))
             .collect();
-        let separating = sys.contact == crate::crossing::coupling::Contact::Separating;
-        let tyres = sys
-            .vehicle
-            .tyres
-            .iter()
-            .enumerate()
-            .map(|(i, c)| TyreForces {
-                vehicle: sys.traffic.member_of(i).name.clone(),
-                vehicle_index: (sys.traffic.len() > 1).then(|| sys.traffic.tyre_member[i] + 1),
-                axle: c.axle.clone(),
-                static_load_n: c.static_load_n,
-                min_force_n: pk.force_min[i],
-                max_force_n: pk.force_max[i],
-                lift_off: !separating && pk.force_min[i] < 0.0,
-                time_in_air_s: separating.then(|| {
-                    air.expect("a run of separating tyres reports its time in the air")[i]
-                }),
-            })
-            .collect();
+        let tyres = tyre_forces(sys, &pk.force_min, &pk.force_max, air);
         let torsion = match (&self.twist, &pk.torsion) {
             (Some(tp), Some(tk)) => tp.results(sys, tk),
             _ => Vec::new(),

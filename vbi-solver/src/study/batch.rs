@@ -38,13 +38,13 @@
 use kane_core::numeric::LinearVehicle;
 
 use crate::bridge::profile::{Hog, RoadProfile, Roughness};
-use crate::crossing::coupling::CoupledSystem;
+use crate::crossing::coupling::{Contact, CoupledSystem};
 use crate::crossing::integrate::{FastStepper, IntegrationError, State, Stepper, default_dt};
 pub use crate::crossing::lane_runs::Stepping;
 use crate::crossing::lane_runs::{Run, step_all};
 use crate::crossing::response::{
-    Crossing, CrossingOptions, Midspan, MidspanProbes, SpanResult, cross, cross_lockstep,
-    static_peaks,
+    Crossing, CrossingOptions, Midspan, MidspanProbes, SpanResult, TyreForces, cross,
+    cross_lockstep, static_peaks, tyre_forces,
 };
 use crate::crossing::scenario::{Scenario, ScenarioError};
 
@@ -76,7 +76,7 @@ pub fn batchable(s: &Scenario) -> bool {
     s.hog_csv.is_none()
         && s.profile_csv.is_none()
         && !s.has_traffic()
-        && s.contact == crate::crossing::coupling::Contact::Linear
+        && s.contact == Contact::Linear
 }
 
 /// The part of a scenario that a batch shares: everything but hog height and seed.
@@ -187,6 +187,10 @@ pub struct GroupResult {
     pub dt: f64,
     /// Per-span results of each case, in the order of the cases.
     pub case_results: Vec<Vec<SpanResult>>,
+    /// Each case's tyre forces over its crossing (least and largest, whether a tyre lifted
+    /// off), in the order of the cases: what says that a case's DAFs are those of a glued
+    /// model whose tyres pulled on the road.
+    pub tyres: Vec<Vec<TyreForces>>,
 }
 
 /// Per-span results of every scenario in `cases`, which must share [`group_key`]; in the order
@@ -201,21 +205,24 @@ pub fn run_group(
         return Ok(GroupResult {
             dt: 0.0,
             case_results: Vec::new(),
+            tyres: Vec::new(),
         });
     }
     match mode {
         Mode::Direct => {
             same_group(cases)?;
             let mut dt = 0.0;
-            let mut spans = Vec::with_capacity(cases.len());
+            let (mut spans, mut tyres) = (Vec::new(), Vec::new());
             for c in cases {
                 let r = direct(c, vehicle)?;
                 dt = r.dt;
                 spans.push(r.span_results);
+                tyres.push(r.tyres);
             }
             Ok(GroupResult {
                 dt,
                 case_results: spans,
+                tyres,
             })
         }
         Mode::Superpose => superpose_many(&[cases], vehicle, Stepping::Lanes)
@@ -235,22 +242,25 @@ fn same_group(cases: &[Scenario]) -> Result<(), BatchError> {
     Ok(())
 }
 
-/// Midspan histories of one component crossing: `m[k * n + step]` for span `k` of `n` steps.
+/// Midspan and tyre-force histories of one component crossing: `m[k * n + step]` for span
+/// `k` of `n` steps, `f[i * n + step]` for tyre `i`.
 struct Histories {
     n: usize,
     m: Vec<f64>,
     y: Vec<f64>,
     a: Vec<f64>,
+    f: Vec<f64>,
 }
 
 impl Histories {
-    /// Zero histories of `ns` spans over `n` instants.
-    fn new(ns: usize, n: usize) -> Histories {
+    /// Zero histories of `ns` spans and `nt` tyres over `n` instants.
+    fn new(ns: usize, nt: usize, n: usize) -> Histories {
         Histories {
             n,
             m: vec![0.0; ns * n],
             y: vec![0.0; ns * n],
             a: vec![0.0; ns * n],
+            f: vec![0.0; nt * n],
         }
     }
 
@@ -266,6 +276,9 @@ impl Histories {
             self.m[k * n + step] = r.moment;
             self.y[k * n + step] = r.deflection;
             self.a[k * n + step] = r.acceleration;
+        }
+        for (i, &f) in st.tyre_forces.iter().enumerate() {
+            self.f[i * n + step] = f;
         }
     }
 }
@@ -388,7 +401,8 @@ pub fn superpose_many(
             match FastStepper::new(sys, p.opts.newmark, p.dt) {
                 Ok(f) => {
                     let steps = (sys.duration() / p.dt).ceil() as usize;
-                    let mut h = Histories::new(sys.viaduct.len(), steps + 1);
+                    let nt = sys.vehicle.tyres.len();
+                    let mut h = Histories::new(sys.viaduct.len(), nt, steps + 1);
                     h.put(&probes[g][c], &f.state());
                     mine.push(Run {
                         stepper: f,
@@ -437,6 +451,107 @@ pub fn superpose_many(
         .collect()
 }
 
+/// Each tyre's least and largest force over a superposed group's crossing on one road, for
+/// every hog scale of `scales`: the force of tyre `i` at instant `t` is
+/// `f(t, s) = w(t) + s h(t) + r(t)` (weight, unit hog scaled by `s`, road; `h` none without a
+/// hog, `r` none on a smooth road), the least and largest exactly those of a search of every
+/// instant.
+///
+/// Searching every instant for every scale costs `scales x steps` per tyre, more than the
+/// crossings for a Fig. 5 group of 71 hogs. So the instants are taken in blocks of
+/// [`FORCE_BLOCK`], each with the range of `w + r` and of `h` over it, which bound its forces
+/// at any scale from below and above; a scale searches the block of the lowest bound, then
+/// only the blocks whose bound is below the least force found (one or two of a hundred). The
+/// bounds are widened by 1e-9 of the forces' size, far more than the round-off between the
+/// bound and the force, so no block that holds the least force is passed over. Per tyre,
+/// `(least, largest)` per scale.
+fn force_extremes(
+    w: &Histories,
+    h: Option<&Histories>,
+    r: Option<&Histories>,
+    scales: &[f64],
+) -> Vec<Vec<(f64, f64)>> {
+    let n = w.n;
+    let nt = w.f.len() / n;
+    let blocks = n.div_ceil(FORCE_BLOCK);
+    (0..nt)
+        .map(|i| {
+            let o = i * n;
+            let f = |t: usize, s: f64| {
+                let mut f = w.f[o + t];
+                if let Some(h) = h {
+                    f += s * h.f[o + t];
+                }
+                if let Some(r) = r {
+                    f += r.f[o + t];
+                }
+                f
+            };
+            // Per block, the ranges of `w + r` and `h`.
+            let range = |x: &dyn Fn(usize) -> f64, b: usize| {
+                let ts = b * FORCE_BLOCK..((b + 1) * FORCE_BLOCK).min(n);
+                ts.map(x)
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+                        (lo.min(v), hi.max(v))
+                    })
+            };
+            let base = |t: usize| w.f[o + t] + r.map_or(0.0, |r| r.f[o + t]);
+            let unit = |t: usize| h.map_or(0.0, |h| h.f[o + t]);
+            let a: Vec<(f64, f64)> = (0..blocks).map(|b| range(&base, b)).collect();
+            let u: Vec<(f64, f64)> = (0..blocks).map(|b| range(&unit, b)).collect();
+            let big = |x: (f64, f64)| x.0.abs().max(x.1.abs());
+            let (a_size, u_size) = (
+                a.iter().copied().map(big).fold(0.0, f64::max),
+                u.iter().copied().map(big).fold(0.0, f64::max),
+            );
+            scales
+                .iter()
+                .map(|&s| {
+                    let margin = 1e-9 * (a_size + s.abs() * u_size);
+                    let mut out = (f64::INFINITY, f64::NEG_INFINITY);
+                    for sign in [1.0, -1.0] {
+                        // The least `sign f` of block `b` is at least `bound(b)`.
+                        let bound = |b: usize| {
+                            let (a, u) = (a[b], u[b]);
+                            let (a, u) = if sign > 0.0 {
+                                (a, u)
+                            } else {
+                                ((-a.1, -a.0), (-u.1, -u.0))
+                            };
+                            a.0 + if s >= 0.0 { s * u.0 } else { s * u.1 } - margin
+                        };
+                        let search = |b: usize| {
+                            (b * FORCE_BLOCK..((b + 1) * FORCE_BLOCK).min(n))
+                                .map(|t| sign * f(t, s))
+                                .fold(f64::INFINITY, f64::min)
+                        };
+                        let bounds: Vec<f64> = (0..blocks).map(bound).collect();
+                        let first = (0..blocks)
+                            .min_by(|&x, &y| bounds[x].total_cmp(&bounds[y]))
+                            .expect("a crossing has instants");
+                        let mut least = search(first);
+                        for b in 0..blocks {
+                            if b != first && bounds[b] <= least {
+                                least = least.min(search(b));
+                            }
+                        }
+                        if sign > 0.0 {
+                            out.0 = least;
+                        } else {
+                            out.1 = -least;
+                        }
+                    }
+                    out
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// Instants per block of [`force_extremes`]: about the square root of a crossing's steps, so
+/// that the bounds and the blocks searched cost alike.
+const FORCE_BLOCK: usize = 32;
+
 /// Each case of a superposed group from its components' histories `h` (in the order of
 /// [`Superposition::systems`]).
 fn combine(p: &Superposition<'_>, h: &[Histories]) -> GroupResult {
@@ -457,7 +572,37 @@ fn combine(p: &Superposition<'_>, h: &[Histories]) -> GroupResult {
         }
     }
     let n = hw.n;
+    // Per road of the group (the smooth road, or each seed's), the hog scales of its cases
+    // and each tyre's extreme forces at each.
+    type Road = (Option<u64>, Vec<f64>, Vec<Vec<(f64, f64)>>);
+    let roads: Vec<Road> = {
+        let seeds: Vec<Option<u64>> = if hr.is_empty() {
+            vec![None]
+        } else {
+            p.seeds.iter().copied().map(Some).collect()
+        };
+        (seeds.iter().enumerate())
+            .map(|(j, &seed)| {
+                let on = |c: &&Scenario| seed.is_none_or(|s| c.seed == s);
+                let mut scales: Vec<f64> = (p.cases.iter().filter(on))
+                    .map(|c| {
+                        if hh.is_some() {
+                            hog_heights(c)[0] / UNIT_HOG_M
+                        } else {
+                            0.0
+                        }
+                    })
+                    .collect();
+                scales.sort_by(f64::total_cmp);
+                scales.dedup();
+                let r = seed.map(|_| &hr[j]);
+                let extremes = force_extremes(hw, hh, r, &scales);
+                (seed, scales, extremes)
+            })
+            .collect()
+    };
     let mut out = Vec::with_capacity(p.cases.len());
+    let mut tyres = Vec::with_capacity(p.cases.len());
     for c in p.cases {
         let h = hog_heights(c);
         // Scale of the unit hog: the hog in mm (the same on every span, checked by the mode).
@@ -493,10 +638,19 @@ fn combine(p: &Superposition<'_>, h: &[Histories]) -> GroupResult {
             spans.push(SpanResult::from_peaks(k + 1, (mm, my, ma), statics[k]));
         }
         out.push(spans);
+        // The tyre forces are linear in the loads and the road as the midspan responses are.
+        let (_, scales, extremes) = (roads.iter())
+            .find(|(seed, _, _)| seed.is_none_or(|s| s == c.seed))
+            .expect("road collected");
+        let s = if hh.is_some() { scale } else { 0.0 };
+        let k = (scales.iter().position(|&x| x == s)).expect("scale collected");
+        let (lo, hi): (Vec<f64>, Vec<f64>) = extremes.iter().map(|e| e[k]).unzip();
+        tyres.push(tyre_forces(sys_w, &lo, &hi, None));
     }
     GroupResult {
         dt: p.dt,
         case_results: out,
+        tyres,
     }
 }
 
@@ -576,12 +730,16 @@ fn prefix(s: &Scenario, vehicle: &LinearVehicle, n_max: usize) -> Result<Prefix,
     })
 }
 
-/// A run of a prefix item: the item, the spans of its viaduct, its peaks so far, and (the
-/// long crossing's) the shortest viaduct not yet branched off.
+/// A run of a prefix item: the item, the spans of its viaduct, its peaks and each tyre's
+/// least and largest force so far (and with separating tyres their time in the air, else
+/// empty), and (the long crossing's) the shortest viaduct not yet branched off.
 struct PrefixRun {
     item: usize,
     n: usize,
     peaks: Peaks,
+    force_min: Vec<f64>,
+    force_max: Vec<f64>,
+    air: Vec<f64>,
     next: usize,
 }
 
@@ -598,6 +756,13 @@ impl Prefix {
             p.0 = p.0.max(r.moment);
             p.1 = p.1.max(-r.deflection);
             p.2 = p.2.max(r.acceleration.abs());
+        }
+        for (i, &f) in st.tyre_forces.iter().enumerate() {
+            run.force_min[i] = run.force_min[i].min(f);
+            run.force_max[i] = run.force_max[i].max(f);
+        }
+        if !run.air.is_empty() {
+            run.air.copy_from_slice(st.tyre_air_time);
         }
     }
 
@@ -624,6 +789,9 @@ impl Prefix {
                     item: run.item,
                     n,
                     peaks: run.peaks[..n].to_vec(),
+                    force_min: run.force_min.clone(),
+                    force_max: run.force_max.clone(),
+                    air: run.air.clone(),
                     next: ns,
                 },
             });
@@ -659,10 +827,17 @@ pub fn prefix_viaducts_many(
         let ns = p.systems.len();
         let sys = &p.systems[ns - 1];
         let started = FastStepper::new(sys, p.opts.newmark, p.dt).and_then(|f| {
+            let nt = sys.vehicle.tyres.len();
             let mut run = PrefixRun {
                 item: i,
                 n: ns,
                 peaks: vec![(f64::NEG_INFINITY, f64::NEG_INFINITY, 0.0); ns],
+                force_min: vec![f64::INFINITY; nt],
+                force_max: vec![f64::NEG_INFINITY; nt],
+                air: match sys.contact {
+                    Contact::Separating => vec![0.0; nt],
+                    Contact::Linear => Vec::new(),
+                },
                 next: 1,
             };
             p.record(&mut run, &f.state());
@@ -690,10 +865,12 @@ pub fn prefix_viaducts_many(
         }
         Ok(())
     };
-    let mut out: Vec<Vec<Vec<SpanResult>>> = (parts.iter())
+    // Per item, per viaduct of `n` spans (`n - 1`), its span results and tyre forces.
+    type Viaducts = Vec<(Vec<SpanResult>, Vec<TyreForces>)>;
+    let mut out: Vec<Viaducts> = (parts.iter())
         .map(|p| {
             p.as_ref()
-                .map_or(Vec::new(), |p| vec![Vec::new(); p.systems.len()])
+                .map_or(Vec::new(), |p| vec![Default::default(); p.systems.len()])
         })
         .collect();
     for (run, r) in step_all(runs, stepping, &mut watch) {
@@ -702,7 +879,12 @@ pub fn prefix_viaducts_many(
                 let Ok(p) = &parts[run.item] else {
                     unreachable!("only items that start run")
                 };
-                out[run.item][run.n - 1] = p.result(&run.peaks);
+                let (lo, hi) = (&run.force_min, &run.force_max);
+                let air = (!run.air.is_empty()).then_some(&run.air[..]);
+                out[run.item][run.n - 1] = (
+                    p.result(&run.peaks),
+                    tyre_forces(&p.systems[run.n - 1], lo, hi, air),
+                );
             }
             Err(e) => {
                 failed[run.item].get_or_insert(e);
@@ -718,10 +900,76 @@ pub fn prefix_viaducts_many(
             if let Some(e) = failed {
                 return Err(e.into());
             }
+            let (case_results, tyres) = out.into_iter().unzip();
             Ok(GroupResult {
                 dt: p.dt,
-                case_results: out,
+                case_results,
+                tyres,
             })
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{RngExt, SeedableRng};
+
+    /// Histories of one span and `nt` tyres over `n` instants whose forces are `force(i, t)`.
+    fn forces(nt: usize, n: usize, force: impl Fn(usize, usize) -> f64) -> Histories {
+        let mut h = Histories::new(1, nt, n);
+        for i in 0..nt {
+            for t in 0..n {
+                h.f[i * n + t] = force(i, t);
+            }
+        }
+        h
+    }
+
+    /// The block search gives every scale's least and largest force bit for bit as a search
+    /// of every instant does: smooth oscillating histories (whose least instant moves with the
+    /// scale, and jumps between troughs), noise, plateaus of equal values, a length that is
+    /// not a whole number of blocks, negative scales (sags), and no hog or no road.
+    #[test]
+    fn block_search_of_the_tyre_forces_is_that_of_every_instant() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        let (nt, n) = (3, 1000 + 17);
+        let noise: Vec<f64> = (0..nt * n)
+            .map(|_| 2.0 * rng.random::<f64>() - 1.0)
+            .collect();
+        let w = forces(nt, n, |i, t| {
+            let x = t as f64 * 0.01;
+            4.0e4 + 3.0e3 * (2.1 * x + i as f64).sin() + 500.0 * (13.0 * x).cos()
+        });
+        let h = forces(nt, n, |i, t| {
+            let x = t as f64 * 0.01;
+            if i == 2 && t > 300 && t < 500 {
+                20.0 // a plateau: ties between instants
+            } else {
+                -60.0 * (0.7 * x).sin() + 35.0 * (5.3 * x + 1.0).cos()
+            }
+        });
+        let r = forces(nt, n, |i, t| 800.0 * noise[i * n + t]);
+        let scales: Vec<f64> = (-20..=70).map(f64::from).collect();
+        for (hh, rr) in [(Some(&h), Some(&r)), (Some(&h), None), (None, Some(&r))] {
+            let got = force_extremes(&w, hh, rr, &scales);
+            for i in 0..nt {
+                for (k, &s) in scales.iter().enumerate() {
+                    let f = |t: usize| {
+                        let mut f = w.f[i * n + t];
+                        if let Some(h) = hh {
+                            f += s * h.f[i * n + t];
+                        }
+                        if let Some(r) = rr {
+                            f += r.f[i * n + t];
+                        }
+                        f
+                    };
+                    let lo = (0..n).map(f).fold(f64::INFINITY, f64::min);
+                    let hi = (0..n).map(f).fold(f64::NEG_INFINITY, f64::max);
+                    assert_eq!(got[i][k], (lo, hi), "tyre {i} scale {s}");
+                }
+            }
+        }
+    }
 }

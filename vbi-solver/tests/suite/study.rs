@@ -961,6 +961,35 @@ fn prefix_viaducts_with_tyres_in_the_air_equal_direct_runs() {
             &d.span_results,
             &format!("{n} spans"),
         );
+        // Each tyre's forces and time in the air, carried through the branch: equal to the
+        // direct run's to round-off (1e-9 of the static load; the air time to 1e-9 s, whose
+        // events are located inside their steps by the same arithmetic).
+        assert_eq!(g.tyres[n - 1].len(), d.tyres.len());
+        for (a, b) in g.tyres[n - 1].iter().zip(&d.tyres) {
+            let what = format!("{n} spans, tyre {}", b.axle);
+            assert!(
+                !a.lift_off && !b.lift_off,
+                "{what}: separating tyres do not lift off"
+            );
+            let f = 1e-9 * b.static_load_n;
+            assert!(
+                (a.min_force_n - b.min_force_n).abs() <= f,
+                "{what}: {a:?} {b:?}"
+            );
+            assert!(
+                (a.max_force_n - b.max_force_n).abs() <= f,
+                "{what}: {a:?} {b:?}"
+            );
+            let (ta, tb) = (a.time_in_air_s.unwrap(), b.time_in_air_s.unwrap());
+            assert!(
+                (ta - tb).abs() <= 1e-9,
+                "{what}: in the air {ta} s vs {tb} s"
+            );
+        }
+        assert!(
+            d.tyres.iter().any(|t| t.time_in_air_s > Some(0.0)),
+            "a flight"
+        );
     }
 }
 
@@ -1068,4 +1097,101 @@ fn superposed_groups_and_prefix_viaducts_in_lanes_are_their_steppers_alone() {
         );
         assert_bits(a, b, &format!("prefix item {k}"));
     }
+}
+
+/// A case on which a glued tyre pulls on the road (a rough road at speed) is flagged in its
+/// rows, whichever way the sweep computes it (superposed, branched off a longer viaduct, or
+/// its own crossing): `lift_off` names the tyres that lift off in the case's own crossing
+/// (`batch::direct`, as `vbi run` crosses it) and `min_tyre_force_ratio` is that crossing's
+/// least force over static load. The report counts the flagged cases. The tolerance: the
+/// superposed and branched forces agree with the direct crossing to about 1e-12 of the
+/// static load (the same round-off as their DAFs, `superposition_equals_direct_runs`); 1e-9
+/// leaves room and is far below any force that matters (a ratio of 1e-9 is 0.05 N).
+#[test]
+fn sweep_rows_flag_the_tyres_that_lift_off() {
+    let v = vehicle("sa5");
+    let base = Scenario {
+        vehicle: "sa5".into(),
+        span_length_m: 16.0,
+        ..Scenario::default()
+    };
+    let studies = [
+        // Superposed: hogs on a smooth road and on two realizations of a Class D road.
+        Study {
+            name: "superposed".into(),
+            base: base.clone(),
+            vehicle: vec!["sa5".into()],
+            roughness: vec![None, Some(IsoClass::D)],
+            speed_kmh: vec![120.0],
+            hog_mm: vec![0.0, 20.0, 40.0],
+            realizations: 2,
+            seed: 3,
+            ..Study::default()
+        },
+        // Branched: 1, 2 and 3 spans from one long crossing per road.
+        Study {
+            name: "branched".into(),
+            base: base.clone(),
+            vehicle: vec!["sa5".into()],
+            spans: vec![1, 2, 3],
+            roughness: vec![None, Some(IsoClass::D)],
+            speed_kmh: vec![120.0],
+            seed: 4,
+            ..Study::default()
+        },
+        // One crossing each.
+        Study {
+            name: "direct".into(),
+            base,
+            vehicle: vec!["sa5".into()],
+            roughness: vec![None, Some(IsoClass::D)],
+            speed_kmh: vec![100.0, 140.0],
+            seed: 5,
+            ..Study::default()
+        },
+    ];
+    let d = dir("lift-off");
+    for st in &studies {
+        let (mut lifted, mut glued) = (0, 0);
+        let out = d.join(format!("{}.csv", st.name));
+        let report = sweep(st, &opts(&out, 2), &resolve).unwrap();
+        let t = SweepTable::read(&out).unwrap();
+        let (cr, cl) = (
+            t.col("min_tyre_force_ratio").unwrap(),
+            t.col("lift_off").unwrap(),
+        );
+        for c in st.cases().unwrap() {
+            let run = direct(&c.scenario, &v).unwrap();
+            let names: Vec<&str> = run.lifted_tyres().map(|t| t.axle.as_str()).collect();
+            let ratio = (run.tyres.iter())
+                .map(|t| t.min_force_n / t.static_load_n)
+                .fold(f64::INFINITY, f64::min);
+            if names.is_empty() {
+                glued += 1;
+            } else {
+                lifted += 1;
+            }
+            let rows = case_rows(&t, c.index);
+            assert_eq!(rows.len(), c.scenario.spans, "{} case {}", st.name, c.index);
+            for r in rows {
+                let what = format!(
+                    "{} case {} span {}",
+                    st.name,
+                    c.index,
+                    r[t.col("span").unwrap()]
+                );
+                assert_eq!(r[cl], names.join(";"), "{what}");
+                let x: f64 = r[cr].parse().unwrap();
+                assert!((x - ratio).abs() <= 1e-9, "{what}: ratio {x} vs {ratio}");
+            }
+        }
+        assert_eq!(report.lifted_cases, lifted, "{}", st.name);
+        // Each grid has both kinds of case, so a flag that is always (or never) set fails.
+        assert!(
+            lifted >= 2 && glued >= 2,
+            "{}: lifted {lifted}, glued {glued}",
+            st.name
+        );
+    }
+    let _ = std::fs::remove_dir_all(&d);
 }

@@ -322,6 +322,24 @@ pub(crate) fn run(args: SweepArgs) -> Result<(), CliError> {
         r.seconds,
         if r.complete { "" } else { "; incomplete" }
     );
+    if r.lifted_cases > 0 {
+        note!(
+            "warning: {file}: on {} a tyre lifted off the road (column `lift_off` names the \
+             tyres, `min_tyre_force_ratio` how far the force fell): the linear model held it \
+             glued, so the DAFs of {} are not those of a real vehicle (`contact: Separating` \
+             lets tyres leave the road)",
+            if r.lifted_cases == 1 {
+                "1 case".to_string()
+            } else {
+                format!("{} cases", r.lifted_cases)
+            },
+            if r.lifted_cases == 1 {
+                "that case"
+            } else {
+                "those cases"
+            },
+        );
+    }
     if r.failed > 0 {
         return Err(SweepError::Failed {
             failed: r.failed,

@@ -19,6 +19,10 @@ pub(crate) struct Row {
     pub hog: f64,
     pub span: usize,
     pub daf: f64,
+    /// Whether a glued tyre of the case lifted off (the sweep's `lift_off` names tyres).
+    pub lift_off: bool,
+    /// The case's least tyre force over static load (`min_tyre_force_ratio`).
+    pub min_force_ratio: f64,
 }
 
 /// The rows of each data set read in this run, by data-set name.
@@ -58,6 +62,7 @@ pub(crate) fn load(path: &Path) -> Result<Vec<Row>, ReproduceError> {
         c("span")?,
         c("daf")?,
     );
+    let (clo, cratio) = (c("lift_off")?, c("min_tyre_force_ratio")?);
     let num = |s: &str| s.parse::<f64>().unwrap_or(f64::NAN);
     Ok(t.rows
         .iter()
@@ -70,6 +75,8 @@ pub(crate) fn load(path: &Path) -> Result<Vec<Row>, ReproduceError> {
             hog: num(&r[ch]),
             span: r[ck].parse().unwrap_or(0),
             daf: num(&r[cd]),
+            lift_off: !r[clo].is_empty(),
+            min_force_ratio: num(&r[cratio]),
         })
         .collect())
 }

@@ -12,6 +12,7 @@
 mod data;
 mod error;
 mod figures;
+mod lift_off;
 pub mod paper;
 pub mod peaks;
 mod report;
@@ -23,7 +24,7 @@ use std::path::Path;
 use std::time::Instant;
 
 use vbi_solver::study::Study;
-use vbi_solver::study::sweep::{SweepOptions, SweepReport, VehicleResolver, sweep};
+use vbi_solver::study::sweep::{HEADER, SweepOptions, SweepReport, VehicleResolver, sweep};
 
 pub use error::ReproduceError;
 pub use paper::{LABELS, TABLE3, TARGETS, VEHICLES};
@@ -60,6 +61,32 @@ fn tyre_damping(names: &[&str], resolve: &VehicleResolver<'_>) -> Result<f64, Re
         c = lv.tyres.iter().map(|t| t.tyre_damping).fold(c, f64::max);
     }
     Ok(c)
+}
+
+/// Remove the data file `path` if it is a sweep file of another format (an older vbi's
+/// columns), so that its data set is computed again: the data files are this command's own
+/// store of its fixed studies, which a sweep would refuse to resume (it keeps a user's file).
+fn discard_older_format(path: &Path) -> Result<(), ReproduceError> {
+    use std::io::BufRead as _;
+    let Ok(file) = std::fs::File::open(path) else {
+        return Ok(());
+    };
+    let mut head = String::new();
+    // An unreadable first line is left for the sweep to report.
+    if std::io::BufReader::new(file).read_line(&mut head).is_err()
+        || head.trim_end() == HEADER
+        || !head.ends_with('\n')
+    {
+        return Ok(());
+    }
+    note!(
+        "{}: a data file of another vbi's format: computed again",
+        path.display()
+    );
+    std::fs::remove_file(path).map_err(|source| ReproduceError::Write {
+        path: path.to_path_buf(),
+        source,
+    })
 }
 
 /// Run `what` (a target of [`TARGETS`] or `all`) into `out`: data in `out/data/*.csv`
@@ -106,6 +133,7 @@ pub fn reproduce(
     }
     let one = |n: &str, st: &Study| -> Result<(Vec<data::Row>, SweepReport), ReproduceError> {
         let path = dir.join(format!("{n}.csv"));
+        discard_older_format(&path)?;
         let r = sweep(
             st,
             &SweepOptions {
@@ -160,6 +188,7 @@ pub fn reproduce(
         .collect::<Result<Vec<_>, _>>()?;
     let assumptions = studies::assumptions(&names, tyre_damping(&names, resolve)?);
     let summary = summary::summary(&data, &runs);
+    let lift_off = lift_off::section(&data);
     let total = t0.elapsed().as_secs_f64();
     let md = report::markdown(&report::Run {
         what,
@@ -169,6 +198,7 @@ pub fn reproduce(
         seconds: (t_data, total),
         assumptions,
         runs: &runs,
+        lift_off,
         sections,
         summary,
     });
@@ -255,7 +285,46 @@ mod tests {
             hog,
             span,
             daf,
+            lift_off: false,
+            min_force_ratio: 0.5,
         }
+    }
+
+    /// The report names where tyres lift off from the rows' flags: per data set, vehicle and
+    /// road the cases (a case's first span counts it once), their speeds and least force
+    /// ratio; a figure's row says on how many of its cases; nothing where none did.
+    #[test]
+    fn cases_whose_tyres_lift_off_are_counted_from_the_rows() {
+        let mut data = Data::new();
+        let mut rows = Vec::new();
+        for (speed, lifts, ratio) in [(60.0, false, 0.4), (80.0, true, -0.1), (100.0, true, -0.3)] {
+            for span in 1..=3 {
+                rows.push(Row {
+                    rough: "B".into(),
+                    speed,
+                    lift_off: lifts,
+                    min_force_ratio: ratio,
+                    ..row("sa5", 3, 70.0, span, 1.1)
+                });
+            }
+        }
+        let smooth = row("sa5", 3, 70.0, 1, 1.0);
+        rows.push(smooth.clone());
+        data.insert("viaduct_speed".into(), rows.clone());
+        let md = lift_off::section(&data);
+        assert!(
+            md.contains("| viaduct_speed | sa5 | Class B road | 2 | 3 | 80-100 | -0.300 |"),
+            "{md}"
+        );
+        assert!(!md.contains("smooth road"), "{md}");
+        let rough: Vec<&Row> = rows.iter().filter(|r| r.rough == "B").collect();
+        assert_eq!(
+            lift_off::road_cell("B", &rough),
+            "Class B road (a tyre lifts off on 2 of 3 cases)"
+        );
+        assert_eq!(lift_off::road_cell("none", &[&smooth]), "smooth road");
+        data.insert("viaduct_speed".into(), vec![smooth]);
+        assert_eq!(lift_off::section(&data), "");
     }
 
     #[test]

@@ -721,3 +721,74 @@ fn keep_going_records_a_failed_case_through_the_binary_and_a_resume_retries_it()
     assert_eq!(out.status.code(), Some(3), "{err}");
     assert!(err.contains("1 resumed, 0 computed, 1 failed"), "{err}");
 }
+
+/// A case on which a glued tyre lifts off is not printed plainly: its rows name the tyres
+/// (`lift_off`) and `vbi sweep` counts such cases on stderr. A row whose flag was cleared
+/// while its force ratio says the tyre pulled on the road is not trusted on resume, and a
+/// file of the version before these columns is refused naming them. Reproduces: the DAFs of
+/// `sa5` on a Class D road at 140 km/h (tyres pulling with up to 1.7 times their static load)
+/// were written like any other, with no column or message to tell.
+#[test]
+fn a_sweep_whose_tyres_lift_off_flags_those_cases() {
+    let d = Scratch::new("lift-off");
+    let args: Vec<String> = [
+        "sweep",
+        "--vehicle",
+        "sa5",
+        "--spans",
+        "1",
+        "--span-length-m",
+        "16",
+        "--speed-kmh",
+        "60,140",
+        "--roughness",
+        "none,D",
+        "--quiet",
+        "--out",
+        "l.csv",
+    ]
+    .map(String::from)
+    .to_vec();
+    let o = run(&args, d.path());
+    ok(&o);
+    assert!(
+        stderr(&o).contains("on 2 cases a tyre lifted off the road"),
+        "{}",
+        stderr(&o)
+    );
+    let want = read(&d.join("l.csv"));
+    let t: Vec<Vec<&str>> = want.lines().map(|l| l.split(',').collect()).collect();
+    let col = |n: &str| t[0].iter().position(|h| *h == n).unwrap();
+    let (rough, ratio, lift) = (
+        col("roughness"),
+        col("min_tyre_force_ratio"),
+        col("lift_off"),
+    );
+    for r in &t[1..] {
+        let pulled = r[ratio].parse::<f64>().unwrap() < 0.0;
+        assert_eq!(pulled, r[rough] == "D", "{r:?}");
+        assert_eq!(!r[lift].is_empty(), pulled, "{r:?}");
+    }
+    // The flag of a lifted case cleared: the row is not valid, its case runs again.
+    let mut lines: Vec<String> = want.lines().map(String::from).collect();
+    let i = (1..lines.len()).find(|&i| !t[i][lift].is_empty()).unwrap();
+    let mut f: Vec<&str> = lines[i].split(',').collect();
+    f[lift] = "";
+    lines[i] = f.join(",");
+    std::fs::write(d.join("l.csv"), lines.join("\n") + "\n").unwrap();
+    let o = run(&args, d.path());
+    ok(&o);
+    assert!(
+        stderr(&o).contains("1 rows were not valid"),
+        "{}",
+        stderr(&o)
+    );
+    assert_eq!(read(&d.join("l.csv")), want);
+    // The file of the version before the tyre-force columns: refused, naming them.
+    let old: Vec<String> = want
+        .lines()
+        .map(|l| l.rsplitn(3, ',').nth(2).unwrap().to_string())
+        .collect();
+    std::fs::write(d.join("l.csv"), old.join("\n") + "\n").unwrap();
+    refused(&run(&args, d.path()), 2, "without the tyre-force columns");
+}

@@ -14,8 +14,8 @@ use std::path::{Path, PathBuf};
 
 use super::SweepError;
 use super::table::{
-    CASE, CASE_ID, COLUMNS, DECK, DT, ERROR, HEADER, RESULTS, SHARING, SPAN, STUDY_CASES, STUDY_ID,
-    StudyMark, TORSION, TRAFFIC, deck_inputs, has_deck_results, header_mismatch, inputs,
+    CASE, CASE_ID, COLUMNS, CONTACT, DECK, DT, ERROR, HEADER, RESULTS, SHARING, SPAN, STUDY_CASES,
+    STUDY_ID, StudyMark, TORSION, TRAFFIC, deck_inputs, has_deck_results, header_mismatch, inputs,
     traffic_inputs,
 };
 use crate::files::{self, AtomicFile, FileError};
@@ -251,7 +251,16 @@ fn check(f: &[&str], case: &Case, sharing: bool) -> Result<usize, String> {
         if !dt_ok || !f[RESULTS].iter().all(|s| finite(s)) {
             return Err("a result".into());
         }
-    } else if !f[RESULTS].iter().all(|s| s.is_empty()) {
+        // The least tyre force ratio: a number (empty only for a vehicle without loaded
+        // tyres), and a glued tyre that fell below zero is named.
+        let ratio = f[CONTACT.start];
+        let named = !f[CONTACT.start + 1].is_empty();
+        if !(ratio.is_empty() || finite(ratio))
+            || (ratio.parse::<f64>().is_ok_and(|r| r < 0.0) && !named)
+        {
+            return Err("a tyre-force column".into());
+        }
+    } else if !f[RESULTS].iter().chain(&f[CONTACT]).all(|s| s.is_empty()) {
         return Err("a failed case with results".into());
     }
     Ok(k)

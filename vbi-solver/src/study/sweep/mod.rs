@@ -35,7 +35,7 @@ use kane_core::numeric::LinearVehicle;
 use rayon::prelude::*;
 
 use crate::crossing::load_sharing::{AxleSet, GroupSharing, LoadSharing, axle_sets};
-use crate::crossing::response::{CrossError, cross_observed};
+use crate::crossing::response::{CrossError, TyreForces, cross_observed};
 use crate::crossing::scenario::Scenario;
 use crate::crossing::torsion::SpanTorsion;
 use crate::files::FileError;
@@ -265,6 +265,10 @@ pub struct SweepReport {
     pub discarded_rows: usize,
     /// Whether every case of the shard is in the file, none failed.
     pub complete: bool,
+    /// Cases in the file on which a glued tyre lifted off the road (their rows name the tyres
+    /// in `lift_off`): their DAFs are those of a model that held the tyre to the road, and
+    /// should not be taken at face value.
+    pub lifted_cases: usize,
 }
 
 /// The error of a [`VehicleResolver`]: whatever the caller's resolver reports.
@@ -607,7 +611,8 @@ pub fn sweep_with_progress(
                             for (i, (c, sp)) in cs.iter().zip(&r.spans).enumerate() {
                                 let sharing = r.sharing.get(i).map(Vec::as_slice);
                                 let torsion = r.torsion.get(i).map_or(&[][..], Vec::as_slice);
-                                text.push_str(&rows(c, mark, r.dt, sp, torsion, sharing));
+                                let tyres = &r.tyres[i];
+                                text.push_str(&rows(c, mark, r.dt, sp, torsion, sharing, tyres));
                             }
                             (text, r.crossings, r.steps)
                         });
@@ -680,8 +685,10 @@ pub fn sweep_with_progress(
     }
     journal.sync()?;
     report.complete = report.resumed + report.computed == ncases;
+    let text = journal.text()?;
+    report.lifted_cases = lifted_cases(&text);
     if report.resumed + report.computed + report.failed == ncases {
-        journal.replace(&sorted(&journal.text()?))?;
+        journal.replace(&sorted(&text))?;
         if report.complete && study.realizations > 1 {
             let text = summary(&SweepTable::parse(&journal.text()?));
             crate::files::write_atomic(&summary_path(&opts.out), text.as_bytes())?;
@@ -691,11 +698,24 @@ pub fn sweep_with_progress(
     Ok(report)
 }
 
-/// What one work item gives: its time step, each case's span results (and load sharing,
-/// when measured), the crossings it took and the time steps integrated.
+/// The number of cases of sweep text `text` whose rows name a tyre that lifted off.
+fn lifted_cases(text: &str) -> usize {
+    let lift = table::CONTACT.start + 1;
+    (text.lines().skip(1))
+        .filter_map(|l| {
+            let f: Vec<&str> = l.split(',').collect();
+            (f.len() == table::COLUMNS && !f[lift].is_empty()).then(|| f[table::CASE_ID])
+        })
+        .collect::<HashSet<_>>()
+        .len()
+}
+
+/// What one work item gives: its time step, each case's span results and tyre forces (and
+/// load sharing, when measured), the crossings it took and the time steps integrated.
 struct ItemResult {
     dt: f64,
     spans: Vec<Vec<crate::crossing::response::SpanResult>>,
+    tyres: Vec<Vec<TyreForces>>,
     /// Each case's torsional results where its crossing was its own (empty otherwise).
     torsion: Vec<Vec<SpanTorsion>>,
     sharing: Vec<Vec<GroupSharing>>,
@@ -714,6 +734,7 @@ fn run_sharing(
     let mut out = ItemResult {
         dt: 0.0,
         spans: Vec::with_capacity(cs.len()),
+        tyres: Vec::with_capacity(cs.len()),
         torsion: Vec::with_capacity(cs.len()),
         sharing: Vec::with_capacity(cs.len()),
         crossings: 0,
@@ -732,6 +753,7 @@ fn run_sharing(
         out.crossings += 1;
         out.steps += r.steps as u64;
         out.spans.push(r.span_results);
+        out.tyres.push(r.tyres);
         out.torsion.push(r.torsion);
         out.sharing.push(obs.result());
     }
@@ -748,30 +770,28 @@ fn run_item(
     let s0 = &cs[0].scenario;
     let sc: Vec<_> = cs.iter().map(|c| c.scenario.clone()).collect();
     let mut torsion = Vec::new();
-    let GroupResult { dt, case_results } = if n_max == 0 && mode == Mode::Direct {
+    let g = if n_max == 0 && mode == Mode::Direct {
         // One crossing per case, as `run_group` runs them, keeping the torsional results.
         let mut dt = 0.0;
-        let mut spans = Vec::with_capacity(cs.len());
+        let (mut spans, mut tyres) = (Vec::new(), Vec::new());
         for c in cs {
             let r = crate::study::batch::direct(&c.scenario, v)?;
             dt = r.dt;
             spans.push(r.span_results);
+            tyres.push(r.tyres);
             torsion.push(r.torsion);
         }
         GroupResult {
             dt,
             case_results: spans,
+            tyres,
         }
     } else if n_max > 0 {
-        let g = crate::study::batch::prefix_viaducts(s0, v, n_max)?;
-        GroupResult {
-            dt: g.dt,
-            case_results: prefix_cases(cs, &g),
-        }
+        prefix_cases(cs, crate::study::batch::prefix_viaducts(s0, v, n_max)?)
     } else {
         run_group(&sc, v, mode)?
     };
-    Ok(item_result(mode, cs, n_max, dt, case_results, torsion))
+    Ok(item_result(mode, cs, n_max, g, torsion))
 }
 
 /// What a bundle holds: items of one kind, whose crossings are stepped together in SIMD
@@ -874,14 +894,12 @@ fn run_bundle(
                 .zip(crossed)
                 .map(|((mode, cs, n_max), r)| {
                     let r = r?;
-                    Ok(item_result(
-                        *mode,
-                        cs,
-                        *n_max,
-                        r.dt,
-                        vec![r.span_results],
-                        vec![r.torsion],
-                    ))
+                    let g = GroupResult {
+                        dt: r.dt,
+                        case_results: vec![r.span_results],
+                        tyres: vec![r.tyres],
+                    };
+                    Ok(item_result(*mode, cs, *n_max, g, vec![r.torsion]))
                 })
                 .collect()
         }
@@ -892,17 +910,7 @@ fn run_bundle(
             let groups: Vec<&[Scenario]> = groups.iter().map(Vec::as_slice).collect();
             let crossed = superpose_many(&groups, v, Stepping::Lanes);
             (items.iter().zip(crossed))
-                .map(|((mode, cs, n_max), g)| {
-                    let g = g?;
-                    Ok(item_result(
-                        *mode,
-                        cs,
-                        *n_max,
-                        g.dt,
-                        g.case_results,
-                        Vec::new(),
-                    ))
-                })
+                .map(|((mode, cs, n_max), g)| Ok(item_result(*mode, cs, *n_max, g?, Vec::new())))
                 .collect()
         }
         Some(Kind::Prefix) => {
@@ -912,9 +920,8 @@ fn run_bundle(
             let crossed = prefix_viaducts_many(&cells, v, Stepping::Lanes);
             (items.iter().zip(crossed))
                 .map(|((mode, cs, n_max), g)| {
-                    let g = g?;
-                    let spans = prefix_cases(cs, &g);
-                    Ok(item_result(*mode, cs, *n_max, g.dt, spans, Vec::new()))
+                    let g = prefix_cases(cs, g?);
+                    Ok(item_result(*mode, cs, *n_max, g, Vec::new()))
                 })
                 .collect()
         }
@@ -922,23 +929,26 @@ fn run_bundle(
     }
 }
 
-/// The results of the cases `cs` from their prefix item's viaducts `g`.
-fn prefix_cases(cs: &[&Case], g: &GroupResult) -> Vec<Vec<crate::crossing::response::SpanResult>> {
-    cs.iter()
-        .map(|c| g.case_results[c.scenario.spans - 1].clone())
-        .collect()
+/// The results of the cases `cs` from their prefix item's viaducts `g` (one a viaduct).
+fn prefix_cases(cs: &[&Case], g: GroupResult) -> GroupResult {
+    let n = |c: &&Case| c.scenario.spans - 1;
+    GroupResult {
+        dt: g.dt,
+        case_results: cs.iter().map(|c| g.case_results[n(c)].clone()).collect(),
+        tyres: cs.iter().map(|c| g.tyres[n(c)].clone()).collect(),
+    }
 }
 
-/// An item's result from its cases' span results: the crossings it took and the steps they
+/// An item's result from its cases' results `g`: the crossings it took and the steps they
 /// integrated.
 fn item_result(
     mode: Mode,
     cs: &[&Case],
     n_max: usize,
-    dt: f64,
-    case_results: Vec<Vec<crate::crossing::response::SpanResult>>,
+    g: GroupResult,
     torsion: Vec<Vec<SpanTorsion>>,
 ) -> ItemResult {
+    let dt = g.dt;
     let s0 = &cs[0].scenario;
     let sc: Vec<_> = cs.iter().map(|c| c.scenario.clone()).collect();
     let dur = |s: &Scenario| -> f64 {
@@ -960,7 +970,8 @@ fn item_result(
     }
     ItemResult {
         dt,
-        spans: case_results,
+        spans: g.case_results,
+        tyres: g.tyres,
         torsion,
         sharing: Vec::new(),
         crossings: n,

@@ -55,21 +55,26 @@ pub fn quantile(sorted: &[f64], q: f64) -> f64 {
 
 /// Monte Carlo summary of a sweep table: per cell (all inputs but realization and seed) and
 /// span, the number of realizations, mean, standard deviation, 95th percentile and maximum of
-/// the moment DAF, and the mean deflection DAF.
+/// the moment DAF, the mean deflection DAF, and how many of the realizations had a tyre lift
+/// off (`lift_off_realizations`: where it is not 0, the statistics include DAFs of a model
+/// that held a tyre to the road).
 pub fn summary(t: &SweepTable) -> String {
     let cols: Vec<usize> = CELL_COLUMNS.iter().filter_map(|c| t.col(c)).collect();
-    let (cd, cy) = (t.col("daf"), t.col("daf_deflection"));
-    let mut cells: BTreeMap<Vec<String>, (usize, Vec<f64>, Vec<f64>)> = BTreeMap::new();
+    let (cd, cy, cl) = (t.col("daf"), t.col("daf_deflection"), t.col("lift_off"));
+    // Per cell: its first case index, DAFs, deflection DAFs, realizations that lifted off.
+    type Cell = (usize, Vec<f64>, Vec<f64>, usize);
+    let mut cells: BTreeMap<Vec<String>, Cell> = BTreeMap::new();
     let ci = t.col("case");
     for r in &t.rows {
         let key: Vec<String> = cols.iter().map(|&c| r[c].clone()).collect();
         let e = cells
             .entry(key)
-            .or_insert((usize::MAX, Vec::new(), Vec::new()));
+            .or_insert((usize::MAX, Vec::new(), Vec::new(), 0));
         let idx = ci.and_then(|c| r[c].parse().ok()).unwrap_or(usize::MAX);
         e.0 = e.0.min(idx);
         e.1.push(cd.map_or(f64::NAN, |c| r[c].parse().unwrap_or(f64::NAN)));
         e.2.push(cy.map_or(f64::NAN, |c| r[c].parse().unwrap_or(f64::NAN)));
+        e.3 += usize::from(cl.is_some_and(|c| !r[c].is_empty()));
     }
     let mut rows: Vec<_> = cells.into_iter().collect();
     rows.sort_by(|a, b| (a.1.0, &a.0).cmp(&(b.1.0, &b.0)));
@@ -81,10 +86,10 @@ pub fn summary(t: &SweepTable) -> String {
         .collect();
     let _ = writeln!(
         out,
-        "{},realizations,daf_mean,daf_sd,daf_p95,daf_max,daf_deflection_mean",
+        "{},realizations,daf_mean,daf_sd,daf_p95,daf_max,daf_deflection_mean,lift_off_realizations",
         head.join(",")
     );
-    for (key, (_, mut d, y)) in rows {
+    for (key, (_, mut d, y, lifted)) in rows {
         let n = d.len();
         let mean = d.iter().sum::<f64>() / n as f64;
         let sd = if n > 1 {
@@ -96,7 +101,7 @@ pub fn summary(t: &SweepTable) -> String {
         let ym = y.iter().sum::<f64>() / n as f64;
         let _ = writeln!(
             out,
-            "{},{n},{mean},{sd},{},{},{ym}",
+            "{},{n},{mean},{sd},{},{},{ym},{lifted}",
             key.join(","),
             quantile(&d, 0.95),
             d[n - 1]
@@ -113,17 +118,24 @@ mod tests {
     /// input but realization and seed tells cells apart.
     #[test]
     fn cells_differ_by_lane_and_deck() {
-        let text = "case,vehicle,span,realization,seed,lane_offset_m,torsional_rigidity_nm2,daf,daf_deflection\n\
-                    0,sa6-3d,1,0,11,0,2e9,1.1,1.0\n\
-                    1,sa6-3d,1,1,12,0,2e9,1.3,1.0\n\
-                    2,sa6-3d,1,0,11,1.75,2e9,1.2,1.0\n\
-                    3,sa6-3d,1,1,12,1.75,2e9,1.4,1.0\n\
-                    4,sa6-3d,1,0,11,1.75,3e9,1.5,1.0\n";
+        let text = "case,vehicle,span,realization,seed,lane_offset_m,torsional_rigidity_nm2,daf,daf_deflection,lift_off\n\
+                    0,sa6-3d,1,0,11,0,2e9,1.1,1.0,\n\
+                    1,sa6-3d,1,1,12,0,2e9,1.3,1.0,\n\
+                    2,sa6-3d,1,0,11,1.75,2e9,1.2,1.0,steer\n\
+                    3,sa6-3d,1,1,12,1.75,2e9,1.4,1.0,\n\
+                    4,sa6-3d,1,0,11,1.75,3e9,1.5,1.0,steer;drive\n";
         let out = summary(&SweepTable::parse(text));
         let lines: Vec<&str> = out.lines().collect();
         assert_eq!(lines.len(), 1 + 3, "{out}");
         // Cells in grid order, each with the mean of its own realizations: (1.1 + 1.3) / 2.
         assert!(lines[1].starts_with("sa6-3d,1,0,2e9,2,1.2"), "{out}");
         assert!(lines[3].starts_with("sa6-3d,1,1.75,3e9,1,1.5"), "{out}");
+        // Realizations with a tyre that lifted off, counted per cell (once per realization,
+        // whatever the number of its tyres).
+        let lifted: Vec<&str> = lines[1..]
+            .iter()
+            .map(|l| l.rsplit(',').next().unwrap())
+            .collect();
+        assert_eq!(lifted, ["0", "1", "1"], "{out}");
     }
 }

@@ -8,13 +8,13 @@ use std::path::Path;
 use super::SweepError;
 use crate::bridge::profile::RoughnessTracks;
 use crate::crossing::load_sharing::GroupSharing;
-use crate::crossing::response::SpanResult;
+use crate::crossing::response::{SpanResult, TyreForces};
 use crate::crossing::scenario::BridgeModel;
 use crate::crossing::torsion::SpanTorsion;
 use crate::study::Case;
 
 /// Columns of a sweep file.
-pub const HEADER: &str = "case,case_id,bridge_id,vehicle,static_loads,bridge,bridge_file,spans,span_length_m,mass_per_length_kg_m,flexural_rigidity_nm2,modes,damping_ratio,speed_kmh,hog_mm,hog_csv,roughness,roughness_joints,realization,seed,profile_csv,approach_m,departure_m,dt_s,static_method,span,daf,daf_deflection,max_total_moment_nm,max_static_moment_nm,max_total_deflection_m,max_static_deflection_m,max_abs_acceleration_ms2,error,study_id,study_cases,platoon,gap_m,lane_offset_m,torsional_rigidity_nm2,polar_inertia_kg_m,roughness_tracks,max_abs_twist_rad,max_static_abs_twist_rad,max_left_edge_moment_nm,left_edge_daf,max_right_edge_moment_nm,right_edge_daf,lsc_max,peak_dlsc_max,load_sharing";
+pub const HEADER: &str = "case,case_id,bridge_id,vehicle,static_loads,bridge,bridge_file,spans,span_length_m,mass_per_length_kg_m,flexural_rigidity_nm2,modes,damping_ratio,speed_kmh,hog_mm,hog_csv,roughness,roughness_joints,realization,seed,profile_csv,approach_m,departure_m,dt_s,static_method,span,daf,daf_deflection,max_total_moment_nm,max_static_moment_nm,max_total_deflection_m,max_static_deflection_m,max_abs_acceleration_ms2,error,study_id,study_cases,platoon,gap_m,lane_offset_m,torsional_rigidity_nm2,polar_inertia_kg_m,roughness_tracks,max_abs_twist_rad,max_static_abs_twist_rad,max_left_edge_moment_nm,left_edge_daf,max_right_edge_moment_nm,right_edge_daf,lsc_max,peak_dlsc_max,load_sharing,min_tyre_force_ratio,lift_off";
 
 /// The header before the bridge columns (`bridge_id`, `bridge`, `bridge_file`) and per-span
 /// properties: recognized only to say why such a file is refused.
@@ -28,9 +28,18 @@ const HEADER_BEFORE_TRAFFIC: &str = "case,case_id,bridge_id,vehicle,static_loads
 /// sharing: recognized only to say why such a file is refused.
 const HEADER_BEFORE_DECK: &str = "case,case_id,bridge_id,vehicle,static_loads,bridge,bridge_file,spans,span_length_m,mass_per_length_kg_m,flexural_rigidity_nm2,modes,damping_ratio,speed_kmh,hog_mm,hog_csv,roughness,roughness_joints,realization,seed,profile_csv,approach_m,departure_m,dt_s,static_method,span,daf,daf_deflection,max_total_moment_nm,max_static_moment_nm,max_total_deflection_m,max_static_deflection_m,max_abs_acceleration_ms2,error,study_id,study_cases,platoon,gap_m";
 
+/// The header before the tyre-force columns (`min_tyre_force_ratio`, `lift_off`): recognized
+/// only to say why such a file is refused.
+const HEADER_BEFORE_CONTACT: &str = "case,case_id,bridge_id,vehicle,static_loads,bridge,bridge_file,spans,span_length_m,mass_per_length_kg_m,flexural_rigidity_nm2,modes,damping_ratio,speed_kmh,hog_mm,hog_csv,roughness,roughness_joints,realization,seed,profile_csv,approach_m,departure_m,dt_s,static_method,span,daf,daf_deflection,max_total_moment_nm,max_static_moment_nm,max_total_deflection_m,max_static_deflection_m,max_abs_acceleration_ms2,error,study_id,study_cases,platoon,gap_m,lane_offset_m,torsional_rigidity_nm2,polar_inertia_kg_m,roughness_tracks,max_abs_twist_rad,max_static_abs_twist_rad,max_left_edge_moment_nm,left_edge_daf,max_right_edge_moment_nm,right_edge_daf,lsc_max,peak_dlsc_max,load_sharing";
+
 /// Why a file whose first line is `head` (not [`HEADER`]) is not a sweep file of this version.
 pub(super) fn header_mismatch(head: &str) -> String {
-    if head.trim_end() == HEADER_BEFORE_BRIDGES {
+    if head.trim_end() == HEADER_BEFORE_CONTACT {
+        "is a sweep file of an older vbi, without the tyre-force columns \
+         (min_tyre_force_ratio, lift_off): its rows cannot say whether a tyre lifted off the \
+         road. Run the study again into a new file"
+            .into()
+    } else if head.trim_end() == HEADER_BEFORE_BRIDGES {
         "is a sweep file of an older vbi, without the bridge columns (bridge_id, bridge, \
          bridge_file; mass, rigidity and damping of each span's own): its rows cannot say \
          what bridge they are. Run the study again into a new file"
@@ -51,7 +60,7 @@ pub(super) fn header_mismatch(head: &str) -> String {
 }
 
 /// Number of columns of [`HEADER`].
-pub const COLUMNS: usize = 51;
+pub const COLUMNS: usize = 53;
 /// Column of the case index.
 pub(super) const CASE: usize = 0;
 /// Column of the case identity.
@@ -80,9 +89,13 @@ pub(super) const DECK: std::ops::Range<usize> = 38..42;
 /// its edge girders' largest moments and DAF (empty where the scenario has no torsion data
 /// or girders, [`has_deck_results`]).
 pub(super) const TORSION: std::ops::Range<usize> = 42..48;
-/// The load-sharing result columns, last (empty unless the study asks for them, and for a
-/// vehicle without axle groups).
+/// The load-sharing result columns (empty unless the study asks for them, and for a vehicle
+/// without axle groups).
 pub(super) const SHARING: std::ops::Range<usize> = 48..51;
+/// The tyre-force columns, last: the least tyre force over its static load of any tyre over
+/// the crossing, and the tyres that lifted off (empty when none did; always empty with
+/// separating tyres, which leave the road instead). Empty for a failed case.
+pub(super) const CONTACT: std::ops::Range<usize> = 51..53;
 
 /// Whether a case's rows carry the torsional results: simple spans with torsion data or the
 /// deck's girders (such cases run directly, the one way that computes them).
@@ -252,9 +265,30 @@ pub(super) fn sharing_columns(sharing: Option<&[GroupSharing]>) -> [String; 3] {
     }
 }
 
+/// The tyre-force columns ([`CONTACT`]) of a case's crossing: the least `min_force_n /
+/// static_load_n` of its loaded tyres, and the tyres that lifted off as `axle` (`N:axle` for
+/// vehicle `N` of a traffic), `;` between them.
+pub(super) fn contact_columns(tyres: &[TyreForces]) -> [String; 2] {
+    let ratio = (tyres.iter())
+        .filter(|t| t.static_load_n > 0.0)
+        .map(|t| t.min_force_n / t.static_load_n)
+        .reduce(f64::min);
+    let lifted: Vec<String> = (tyres.iter().filter(|t| t.lift_off))
+        .map(|t| {
+            let axle = field_text(&t.axle).replace([' ', ';'], "_");
+            t.vehicle_index
+                .map_or(axle.clone(), |v| format!("{v}:{axle}"))
+        })
+        .collect();
+    [
+        ratio.map_or(String::new(), |r| r.to_string()),
+        lifted.join(";"),
+    ]
+}
+
 /// Format one case's rows: its spans' results, their torsional results (where the case
-/// [`has_deck_results`]; `torsion` per span) and the load sharing of its vehicle's groups
-/// when measured.
+/// [`has_deck_results`]; `torsion` per span), the load sharing of its vehicle's groups
+/// when measured, and its tyre forces (whether a tyre lifted off, [`CONTACT`]).
 pub fn rows(
     case: &Case,
     study: &StudyMark,
@@ -262,15 +296,17 @@ pub fn rows(
     spans: &[SpanResult],
     torsion: &[SpanTorsion],
     sharing: Option<&[GroupSharing]>,
+    tyres: &[TyreForces],
 ) -> String {
     let mut out = String::new();
     let sharing = sharing_columns(sharing).join(",");
+    let contact = contact_columns(tyres).join(",");
     let deck = has_deck_results(&case.scenario);
     for r in spans {
         let t = torsion.iter().find(|t| t.index == r.index).filter(|_| deck);
         let _ = writeln!(
             out,
-            "{},{},{},{},{},{},{},{},,{},{},{},{},{},{sharing}",
+            "{},{},{},{},{},{},{},{},,{},{},{},{},{},{sharing},{contact}",
             inputs(case, r.index, Some(dt)).join(","),
             r.daf,
             r.daf_deflection,
@@ -303,7 +339,7 @@ pub fn failed_rows(case: &Case, study: &StudyMark, reason: &str) -> String {
             study.cases,
             traffic_inputs(case).join(","),
             deck_inputs(case).join(","),
-            ",".repeat(TORSION.len() + SHARING.len()),
+            ",".repeat(TORSION.len() + SHARING.len() + CONTACT.len()),
         );
     }
     out
@@ -452,6 +488,7 @@ mod tests {
     #[test]
     fn older_files_are_refused_by_name() {
         assert!(header_mismatch(HEADER_BEFORE_BRIDGES).contains("older vbi"));
+        assert!(header_mismatch(HEADER_BEFORE_CONTACT).contains("whether a tyre lifted off"));
         assert!(
             header_mismatch(HEADER_BEFORE_DECK).contains("deck, torsion and load-sharing columns")
         );
@@ -494,6 +531,7 @@ mod tests {
             ]
         );
         assert_eq!(&h[SHARING], ["lsc_max", "peak_dlsc_max", "load_sharing"]);
-        assert_eq!(SHARING.end, COLUMNS);
+        assert_eq!(&h[CONTACT], ["min_tyre_force_ratio", "lift_off"]);
+        assert_eq!(CONTACT.end, COLUMNS);
     }
 }

@@ -6,7 +6,8 @@ use std::path::Path;
 use crate::plot::{Heatmap, Panel};
 
 use super::super::ReproduceError;
-use super::super::data::{Data, ROADS, Row, grid, road_label, sel};
+use super::super::data::{Data, ROADS, Row, grid, sel};
+use super::super::lift_off::road_cell;
 use super::super::paper::{FIG5, FIG7, LABELS, VEHICLES};
 use super::super::peaks::{
     LENGTH_WINDOW, MIN_PEAK_SPEED_KMH, SPEED_WINDOW, list, peaks, speed_peaks,
@@ -17,10 +18,11 @@ use super::save;
 /// Peaks listed per cell of the Fig. 5 and Fig. 7 tables.
 const SHOWN: usize = 3;
 
+/// A panel of vehicle `vi` on the road named `road` ([`road_cell`]).
 fn heatmap(vi: usize, road: &str, x_label: &str, y_label: &str, g: GridXyz) -> Panel {
     let (xs, ys, z) = g;
     Panel::Heatmap(Heatmap {
-        title: format!("{}, {}", LABELS[vi], road_label(road)),
+        title: format!("{}, {road}", LABELS[vi]),
         x_label: x_label.into(),
         y_label: y_label.into(),
         z_label: "DAF".into(),
@@ -80,14 +82,14 @@ pub(crate) fn fig5(data: &Data, out: &Path) -> Result<String, ReproduceError> {
                 md,
                 "| {} | {} | {} | {} | {} |",
                 LABELS[vi],
-                road_label(road),
+                road_cell(road, &r),
                 line(h0),
                 line(h1),
                 FIG5.get(vi, road)
             );
             panels.push(heatmap(
                 vi,
-                road,
+                &road_cell(road, &r),
                 "speed (km/h)",
                 "hog h0 (mm)",
                 grid(&r, |r| r.speed, |r| r.hog),
@@ -166,7 +168,7 @@ pub(crate) fn fig7(data: &Data, out: &Path) -> Result<String, ReproduceError> {
                 md,
                 "| {} | {} | {} | {} | {spread} | {} |",
                 LABELS[vi],
-                road_label(road),
+                road_cell(road, &r),
                 list(&pk, SHOWN),
                 low.map_or(String::new(), |l| format!("{:.0}: {:.3}", l.0, l.1)),
                 FIG7.get(vi, road)
@@ -174,7 +176,7 @@ pub(crate) fn fig7(data: &Data, out: &Path) -> Result<String, ReproduceError> {
             let y = |r: &Row| r.hog / (r.length / 400.0 * 1000.0);
             panels.push(heatmap(
                 vi,
-                road,
+                &road_cell(road, &r),
                 "span length L (m)",
                 "hog h0 / (L/400)",
                 grid(&r, |r| r.length, y),

@@ -6,7 +6,8 @@ use std::path::Path;
 use crate::plot::{Heatmap, Panel};
 
 use super::super::ReproduceError;
-use super::super::data::{Data, ROADS, Row, grid, road_label, sel};
+use super::super::data::{Data, ROADS, Row, grid, sel};
+use super::super::lift_off::road_cell;
 use super::super::paper::{FIG8, FIG9, LABELS, Statements, VEHICLES};
 use super::super::peaks::{LENGTH_WINDOW, MIN_PEAK_SPEED_KMH, SPEED_WINDOW, list, peaks};
 use super::super::studies::{base_hog, known, num, step};
@@ -104,13 +105,14 @@ fn span_heatmaps(
             let r = sel(rows, |r| r.vehicle == *v && r.rough == road);
             let fx = |r: &Row| if by_speed { r.speed } else { r.length };
             let (xs, ys, z) = grid(&r, fx, |r| r.span as f64);
-            let _ = write!(md, "| {} | {} |", LABELS[vi], road_label(road));
+            let named = road_cell(road, &r);
+            let _ = write!(md, "| {} | {named} |", LABELS[vi]);
             for k in SHOWN_SPANS {
                 let _ = write!(md, " {} |", list(&span_peaks(&r, k, by_speed), SHOWN));
             }
             let _ = writeln!(md, " {} |", paper.get(vi, road));
             panels.push(Panel::Heatmap(Heatmap {
-                title: format!("{}, {}", LABELS[vi], road_label(road)),
+                title: format!("{}, {named}", LABELS[vi]),
                 x_label: if by_speed {
                     "speed (km/h)".into()
                 } else {
