@@ -461,7 +461,7 @@ pub fn superpose_many(
 /// crossings for a Fig. 5 group of 71 hogs. So the instants are taken in blocks of
 /// [`FORCE_BLOCK`], each with the range of `w + r` and of `h` over it, which bound its forces
 /// at any scale from below and above; a scale searches the block of the lowest bound, then
-/// only the blocks whose bound is below the least force found (one or two of a hundred). The
+/// only the blocks whose bound is below the least force found (usually a few). The
 /// bounds are widened by 1e-9 of the forces' size, far more than the round-off between the
 /// bound and the force, so no block that holds the least force is passed over. Per tyre,
 /// `(least, largest)` per scale.
