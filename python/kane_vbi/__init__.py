@@ -221,7 +221,8 @@ def sweep(study, out, threads=None, keep_going=False):
     same study is resumed; another study's is refused); returns ``(rows, report)``, the rows
     of the file as dicts (numbers converted) and what the sweep did. Cases on which a tyre
     lifted off (their rows name the tyres in ``lift_off``; ``report["lifted_cases"]`` counts
-    them) are also told as a ``RuntimeWarning``, as ``vbi sweep`` tells them on stderr."""
+    them) are also told as a ``RuntimeWarning``, as ``vbi sweep`` tells them on stderr, and so
+    are cases whose step check (``"check_step": True``) failed."""
     report = json.loads(_core.run_sweep(os.fspath(out), threads=threads,
                                         keep_going=keep_going, **_source(study, "study")))
     if report["lifted_cases"]:
@@ -229,6 +230,11 @@ def sweep(study, out, threads=None, keep_going=False):
             f"{os.fspath(out)}: on {report['lifted_cases']} case(s) a tyre lifted off the road "
             "(column `lift_off` names the tyres): the linear model held it glued, so their "
             "DAFs are not those of a real vehicle", RuntimeWarning, stacklevel=2)
+    if report["step_failed_cases"]:
+        warnings.warn(
+            f"{os.fspath(out)}: on {report['step_failed_cases']} case(s) the step check moved a "
+            "span's DAF beyond its tolerance (column `step_daf_change`): the step is too "
+            "coarse for them", RuntimeWarning, stacklevel=2)
     with open(out, newline="") as f:
         rows = [{k: _number(v) for k, v in row.items()}
                 for row in csv.DictReader(f)]

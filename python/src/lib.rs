@@ -441,6 +441,7 @@ fn run_sweep(
         "rejected_rows": r.rejected_rows,
         "complete": r.complete,
         "lifted_cases": r.lifted_cases,
+        "step_failed_cases": r.step_failed_cases,
     })
     .to_string())
 }

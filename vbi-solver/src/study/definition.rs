@@ -161,6 +161,13 @@ pub struct Study {
     /// `load_sharing` columns. Every case then runs directly, watched step by step.
     #[serde(skip_serializing_if = "std::ops::Not::not")]
     pub load_sharing: bool,
+    /// Also check each case's time step as `vbi run` does: every case crossed again at twice
+    /// its step, the largest change of a span's DAF between the two in the sweep file's
+    /// `step_daf_change` column (empty when not checked). A change beyond
+    /// [`crate::crossing::scenario::STEP_CHECK_TOLERANCE`] flags the case (`vbi run` would
+    /// halve the step; a sweep keeps its step and says so). Costs about half again.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub check_step: bool,
 }
 
 impl Default for Study {
@@ -186,6 +193,7 @@ impl Default for Study {
             realizations: 1,
             seed: 1,
             load_sharing: false,
+            check_step: false,
         }
     }
 }

@@ -1103,7 +1103,9 @@ fn superposed_groups_and_prefix_viaducts_in_lanes_are_their_steppers_alone() {
 /// rows, whichever way the sweep computes it (superposed, branched off a longer viaduct, or
 /// its own crossing): `lift_off` names the tyres that lift off in the case's own crossing
 /// (`batch::direct`, as `vbi run` crosses it) and `min_tyre_force_ratio` is that crossing's
-/// least force over static load. The report counts the flagged cases. The tolerance: the
+/// least force over static load. The report counts the flagged cases. The studies also check
+/// the step: each case's `step_daf_change` is that of its own crossings at its step and twice
+/// it, whichever way the sweep went. The tolerance: the
 /// superposed and branched forces agree with the direct crossing to about 1e-12 of the
 /// static load (the same round-off as their DAFs, `superposition_equals_direct_runs`); 1e-9
 /// leaves room and is far below any force that matters (a ratio of 1e-9 is 0.05 N).
@@ -1119,6 +1121,7 @@ fn sweep_rows_flag_the_tyres_that_lift_off() {
         // Superposed: hogs on a smooth road and on two realizations of a Class D road.
         Study {
             name: "superposed".into(),
+            check_step: true,
             base: base.clone(),
             vehicle: vec!["sa5".into()],
             roughness: vec![None, Some(IsoClass::D)],
@@ -1131,6 +1134,7 @@ fn sweep_rows_flag_the_tyres_that_lift_off() {
         // Branched: 1, 2 and 3 spans from one long crossing per road.
         Study {
             name: "branched".into(),
+            check_step: true,
             base: base.clone(),
             vehicle: vec!["sa5".into()],
             spans: vec![1, 2, 3],
@@ -1142,6 +1146,7 @@ fn sweep_rows_flag_the_tyres_that_lift_off() {
         // One crossing each.
         Study {
             name: "direct".into(),
+            check_step: true,
             base,
             vehicle: vec!["sa5".into()],
             roughness: vec![None, Some(IsoClass::D)],
@@ -1173,6 +1178,17 @@ fn sweep_rows_flag_the_tyres_that_lift_off() {
             }
             let rows = case_rows(&t, c.index);
             assert_eq!(rows.len(), c.scenario.spans, "{} case {}", st.name, c.index);
+            let coarse = direct(
+                &Scenario {
+                    dt_s: Some(2.0 * run.dt),
+                    ..c.scenario.clone()
+                },
+                &v,
+            )
+            .unwrap();
+            let step = (run.span_results.iter().zip(&coarse.span_results))
+                .map(|(a, b)| (a.daf - b.daf).abs())
+                .fold(0.0, f64::max);
             for r in rows {
                 let what = format!(
                     "{} case {} span {}",
@@ -1183,6 +1199,8 @@ fn sweep_rows_flag_the_tyres_that_lift_off() {
                 assert_eq!(r[cl], names.join(";"), "{what}");
                 let x: f64 = r[cr].parse().unwrap();
                 assert!((x - ratio).abs() <= 1e-9, "{what}: ratio {x} vs {ratio}");
+                let x: f64 = r[t.col("step_daf_change").unwrap()].parse().unwrap();
+                assert!((x - step).abs() <= 1e-9, "{what}: step check {x} vs {step}");
             }
         }
         assert_eq!(report.lifted_cases, lifted, "{}", st.name);

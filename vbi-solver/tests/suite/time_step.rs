@@ -192,3 +192,86 @@ fn a_user_step_that_jumps_a_span_is_refused_naming_dt() {
     .to_string();
     assert!(e.contains("`dt` = 0.005") && e.contains("per step"), "{e}");
 }
+
+/// A sweep that checks the step (`check_step`) gives each case the largest change of a span's
+/// DAF between its step and twice it, that of the crossings at those steps, and counts the
+/// cases beyond the tolerance: the stiff-tyred B-double, whose default step `vbi run` halves,
+/// is flagged, the paper's B-double is not; a sweep that does not check leaves the column
+/// empty. Reproduces: the sweep wrote the stiff B-double's DAF at a default step that the
+/// check of `vbi run` refuses (and halves), with no word.
+#[test]
+fn a_sweep_that_checks_the_step_flags_a_step_too_coarse() {
+    use vbi_solver::study::Study;
+    use vbi_solver::study::sweep::{SweepOptions, SweepTable, resolve_vehicle, sweep};
+    let dir = tempfile::tempdir().unwrap();
+    let stiff = stiff_b_double(dir.path(), 1e10).display().to_string();
+    let st = Study {
+        base: Scenario {
+            spans: 3,
+            ..Scenario::default()
+        },
+        vehicle: vec![stiff.clone(), "b-double".into()],
+        check_step: true,
+        ..Study::default()
+    };
+    let out = dir.path().join("s.csv");
+    let opts = |out: &std::path::Path| SweepOptions {
+        out: out.to_path_buf(),
+        threads: Some(2),
+        ..SweepOptions::default()
+    };
+    let report = sweep(&st, &opts(&out), &resolve_vehicle).unwrap();
+    assert_eq!(report.step_failed_cases, 1);
+    let t = SweepTable::read(&out).unwrap();
+    let (cv, cd, cs) = (
+        t.col("vehicle").unwrap(),
+        t.col("dt_s").unwrap(),
+        t.col("step_daf_change").unwrap(),
+    );
+    for (vehicle, fails) in [(stiff.as_str(), true), ("b-double", false)] {
+        let rows: Vec<&Vec<String>> = t.rows.iter().filter(|r| r[cv] == vehicle).collect();
+        assert_eq!(rows.len(), 3, "{vehicle}");
+        let change: f64 = rows[0][cs].parse().unwrap();
+        let dt: f64 = rows[0][cd].parse().unwrap();
+        // The change is that of the two crossings (the sweep's crossings are those of
+        // `cross`, bit for bit; 1e-12 leaves room for none of it).
+        let s = Scenario {
+            vehicle: vehicle.into(),
+            ..st.base.clone()
+        };
+        let at = |dt: f64| {
+            let mut s = s.clone();
+            s.dt_s = Some(dt);
+            cross(&s.system().unwrap(), &s.options(false))
+                .unwrap()
+                .span_results
+        };
+        let (fine, coarse) = (at(dt), at(2.0 * dt));
+        let want = (fine.iter().zip(&coarse))
+            .map(|(a, b)| (a.daf - b.daf).abs())
+            .fold(0.0, f64::max);
+        assert!(
+            (change - want).abs() <= 1e-12,
+            "{vehicle}: {change} vs {want}"
+        );
+        assert_eq!(change > STEP_CHECK_TOLERANCE, fails, "{vehicle}: {change}");
+        assert!(
+            rows.iter().all(|r| r[cs] == rows[0][cs]),
+            "one check a case"
+        );
+    }
+    // Unchecked: the column is empty, and the file of a checked study is not resumed by it.
+    let plain = Study {
+        check_step: false,
+        ..st.clone()
+    };
+    let out2 = dir.path().join("p.csv");
+    let r = sweep(&plain, &opts(&out2), &resolve_vehicle).unwrap();
+    assert_eq!(r.step_failed_cases, 0);
+    let t2 = SweepTable::read(&out2).unwrap();
+    assert!(t2.rows.iter().all(|r| r[cs].is_empty()));
+    assert!(
+        sweep(&plain, &opts(&out), &resolve_vehicle).is_err(),
+        "another study's file"
+    );
+}

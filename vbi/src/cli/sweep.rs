@@ -108,6 +108,10 @@ pub struct SweepArgs {
     /// peak_dlsc_max, load_sharing); every case then runs directly.
     #[arg(long)]
     load_sharing: bool,
+    /// Also check each case's time step as `vbi run` does (crossed again at twice its step;
+    /// column step_daf_change): about half again the cost.
+    #[arg(long)]
+    check_step: bool,
     /// Platoon sizes: each case runs that many copies of its vehicle (give --gap-m).
     #[arg(long, value_name = "RANGE", allow_hyphen_values = true)]
     platoon: Option<String>,
@@ -202,6 +206,9 @@ impl SweepArgs {
         }
         if self.load_sharing {
             st.load_sharing = true;
+        }
+        if self.check_step {
+            st.check_step = true;
         }
         let whole = |name: &str, what: &str, v: &str| -> Result<Vec<usize>, CliError> {
             axis(name, v)?
@@ -338,6 +345,19 @@ pub(crate) fn run(args: SweepArgs) -> Result<(), CliError> {
             } else {
                 "those cases"
             },
+        );
+    }
+    if r.step_failed_cases > 0 {
+        note!(
+            "warning: {file}: on {} the step check moved a span's DAF by more than {} \
+             (column `step_daf_change`): the step is too coarse for them; set a smaller \
+             `dt_s` (`vbi run` halves its default step until two steps agree)",
+            if r.step_failed_cases == 1 {
+                "1 case".to_string()
+            } else {
+                format!("{} cases", r.step_failed_cases)
+            },
+            vbi_solver::crossing::scenario::STEP_CHECK_TOLERANCE
         );
     }
     if r.failed > 0 {

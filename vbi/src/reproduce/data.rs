@@ -23,6 +23,8 @@ pub(crate) struct Row {
     pub lift_off: bool,
     /// The case's least tyre force over static load (`min_tyre_force_ratio`).
     pub min_force_ratio: f64,
+    /// The case's step check (`step_daf_change`; NaN where not checked).
+    pub step_change: f64,
 }
 
 /// The rows of each data set read in this run, by data-set name.
@@ -62,7 +64,11 @@ pub(crate) fn load(path: &Path) -> Result<Vec<Row>, ReproduceError> {
         c("span")?,
         c("daf")?,
     );
-    let (clo, cratio) = (c("lift_off")?, c("min_tyre_force_ratio")?);
+    let (clo, cratio, cstep) = (
+        c("lift_off")?,
+        c("min_tyre_force_ratio")?,
+        c("step_daf_change")?,
+    );
     let num = |s: &str| s.parse::<f64>().unwrap_or(f64::NAN);
     Ok(t.rows
         .iter()
@@ -77,6 +83,7 @@ pub(crate) fn load(path: &Path) -> Result<Vec<Row>, ReproduceError> {
             daf: num(&r[cd]),
             lift_off: !r[clo].is_empty(),
             min_force_ratio: num(&r[cratio]),
+            step_change: num(&r[cstep]),
         })
         .collect())
 }

@@ -12,7 +12,7 @@
 mod data;
 mod error;
 mod figures;
-mod lift_off;
+mod flags;
 pub mod paper;
 pub mod peaks;
 mod report;
@@ -188,7 +188,7 @@ pub fn reproduce(
         .collect::<Result<Vec<_>, _>>()?;
     let assumptions = studies::assumptions(&names, tyre_damping(&names, resolve)?);
     let summary = summary::summary(&data, &runs);
-    let lift_off = lift_off::section(&data);
+    let flagged = flags::section(&data);
     let total = t0.elapsed().as_secs_f64();
     let md = report::markdown(&report::Run {
         what,
@@ -198,7 +198,7 @@ pub fn reproduce(
         seconds: (t_data, total),
         assumptions,
         runs: &runs,
-        lift_off,
+        flagged,
         sections,
         summary,
     });
@@ -287,23 +287,30 @@ mod tests {
             daf,
             lift_off: false,
             min_force_ratio: 0.5,
+            step_change: 0.001,
         }
     }
 
-    /// The report names where tyres lift off from the rows' flags: per data set, vehicle and
-    /// road the cases (a case's first span counts it once), their speeds and least force
-    /// ratio; a figure's row says on how many of its cases; nothing where none did.
+    /// The report names the flagged cases from the rows: where tyres lift off and where the
+    /// step check fails, per data set, vehicle and road the cases (a case's first span counts
+    /// it once), their speeds and least force ratio or largest DAF change; a figure's row says
+    /// on how many of its cases; nothing where no case is flagged.
     #[test]
-    fn cases_whose_tyres_lift_off_are_counted_from_the_rows() {
+    fn flagged_cases_are_counted_from_the_rows() {
         let mut data = Data::new();
         let mut rows = Vec::new();
-        for (speed, lifts, ratio) in [(60.0, false, 0.4), (80.0, true, -0.1), (100.0, true, -0.3)] {
+        for (speed, lifts, ratio, step) in [
+            (60.0, false, 0.4, 0.02),
+            (80.0, true, -0.1, 0.001),
+            (100.0, true, -0.3, 0.004),
+        ] {
             for span in 1..=3 {
                 rows.push(Row {
                     rough: "B".into(),
                     speed,
                     lift_off: lifts,
                     min_force_ratio: ratio,
+                    step_change: step,
                     ..row("sa5", 3, 70.0, span, 1.1)
                 });
             }
@@ -311,20 +318,24 @@ mod tests {
         let smooth = row("sa5", 3, 70.0, 1, 1.0);
         rows.push(smooth.clone());
         data.insert("viaduct_speed".into(), rows.clone());
-        let md = lift_off::section(&data);
+        let md = flags::section(&data);
         assert!(
             md.contains("| viaduct_speed | sa5 | Class B road | 2 | 3 | 80-100 | -0.300 |"),
+            "{md}"
+        );
+        assert!(
+            md.contains("| viaduct_speed | sa5 | Class B road | 1 | 3 | 60-60 | 0.020 |"),
             "{md}"
         );
         assert!(!md.contains("smooth road"), "{md}");
         let rough: Vec<&Row> = rows.iter().filter(|r| r.rough == "B").collect();
         assert_eq!(
-            lift_off::road_cell("B", &rough),
-            "Class B road (a tyre lifts off on 2 of 3 cases)"
+            flags::road_cell("B", &rough),
+            "Class B road (a tyre lifts off on 2 of 3 cases; step check fails on 1 of 3)"
         );
-        assert_eq!(lift_off::road_cell("none", &[&smooth]), "smooth road");
+        assert_eq!(flags::road_cell("none", &[&smooth]), "smooth road");
         data.insert("viaduct_speed".into(), vec![smooth]);
-        assert_eq!(lift_off::section(&data), "");
+        assert_eq!(flags::section(&data), "");
     }
 
     #[test]

@@ -22,8 +22,8 @@ pub(crate) struct Run<'a> {
     pub assumptions: String,
     /// Each data set's sweep report, in the order computed.
     pub runs: &'a [(String, SweepReport)],
-    /// The section on tyres that lift off ([`super::lift_off::section`]; empty if none did).
-    pub lift_off: String,
+    /// The flagged cases ([`super::flags::section`]; empty if none is).
+    pub flagged: String,
     /// Each target's section, in the order of `targets`.
     pub sections: Vec<String>,
     /// The summary section ([`super::summary::summary`]).
@@ -74,8 +74,8 @@ pub(crate) fn markdown(r: &Run<'_>) -> String {
         );
     }
     md.push('\n');
-    if !r.lift_off.is_empty() {
-        md.push_str(&r.lift_off);
+    if !r.flagged.is_empty() {
+        md.push_str(&r.flagged);
         md.push('\n');
     }
     for s in &r.sections {

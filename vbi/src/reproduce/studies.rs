@@ -44,6 +44,8 @@ fn study(name: &str, f: impl FnOnce(&mut Study)) -> Study {
         },
         vehicle: VEHICLES.iter().map(|v| v.to_string()).collect(),
         roughness: vec![None, Some(IsoClass::B)],
+        // Every case's step checked as `vbi run` checks it (the report counts the failures).
+        check_step: true,
         ..Study::default()
     };
     f(&mut s);

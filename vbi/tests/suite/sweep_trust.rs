@@ -784,11 +784,49 @@ fn a_sweep_whose_tyres_lift_off_flags_those_cases() {
         stderr(&o)
     );
     assert_eq!(read(&d.join("l.csv")), want);
-    // The file of the version before the tyre-force columns: refused, naming them.
+    // The file of the version before the tyre-force and step-check columns: refused, naming
+    // them.
     let old: Vec<String> = want
         .lines()
-        .map(|l| l.rsplitn(3, ',').nth(2).unwrap().to_string())
+        .map(|l| l.rsplitn(4, ',').nth(3).unwrap().to_string())
         .collect();
     std::fs::write(d.join("l.csv"), old.join("\n") + "\n").unwrap();
-    refused(&run(&args, d.path()), 2, "without the tyre-force columns");
+    refused(
+        &run(&args, d.path()),
+        2,
+        "without the tyre-force and step-check columns",
+    );
+    // `--check-step` fills the step-check column: the smooth road's steps pass, while the
+    // glued tyres pulling on the Class D road make a DAF that moves with the step, and the
+    // warning counts those cases.
+    let checked = [
+        &args[..args.len() - 1],
+        &["c.csv".to_string(), "--check-step".into()],
+    ]
+    .concat();
+    let o = run(&checked, d.path());
+    ok(&o);
+    let text = read(&d.join("c.csv"));
+    let step = col("step_daf_change");
+    let mut failed = std::collections::BTreeSet::new();
+    for l in text.lines().skip(1) {
+        let f: Vec<&str> = l.split(',').collect();
+        let x: f64 = f[step].parse().unwrap();
+        assert!(x >= 0.0, "{l}");
+        if f[rough] == "none" {
+            assert!(x < 0.005, "{l}");
+        } else if x > 0.005 {
+            failed.insert(f[col("case_id")]);
+        }
+    }
+    let said = format!("on {} cases the step check moved", failed.len());
+    assert_eq!(
+        failed.is_empty(),
+        !stderr(&o).contains("the step check moved")
+    );
+    assert!(
+        failed.is_empty() || stderr(&o).contains(&said),
+        "{}",
+        stderr(&o)
+    );
 }

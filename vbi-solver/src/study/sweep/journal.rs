@@ -14,9 +14,9 @@ use std::path::{Path, PathBuf};
 
 use super::SweepError;
 use super::table::{
-    CASE, CASE_ID, COLUMNS, CONTACT, DECK, DT, ERROR, HEADER, RESULTS, SHARING, SPAN, STUDY_CASES,
-    STUDY_ID, StudyMark, TORSION, TRAFFIC, deck_inputs, has_deck_results, header_mismatch, inputs,
-    traffic_inputs,
+    CASE, CASE_ID, COLUMNS, CONTACT, DECK, DT, ERROR, HEADER, RESULTS, SHARING, SPAN, STEP,
+    STUDY_CASES, STUDY_ID, StudyMark, TORSION, TRAFFIC, deck_inputs, has_deck_results,
+    header_mismatch, inputs, traffic_inputs,
 };
 use crate::files::{self, AtomicFile, FileError};
 use crate::study::Case;
@@ -208,8 +208,9 @@ fn sharing_ok(f: &[&str], asked: bool) -> bool {
         || (asked && f[ERROR].is_empty() && finite(s[0]) && finite(s[1]) && !s[2].is_empty())
 }
 
-/// Why a row of a case of the study cannot be trusted.
-fn check(f: &[&str], case: &Case, sharing: bool) -> Result<usize, String> {
+/// Why a row of a case of the study cannot be trusted (a study that measures load sharing if
+/// `sharing`, that checks the step if `step`).
+fn check(f: &[&str], case: &Case, sharing: bool, step: bool) -> Result<usize, String> {
     let nspans = case.scenario.lengths().len();
     let k: usize = f[SPAN]
         .parse()
@@ -260,14 +261,23 @@ fn check(f: &[&str], case: &Case, sharing: bool) -> Result<usize, String> {
         {
             return Err("a tyre-force column".into());
         }
-    } else if !f[RESULTS].iter().chain(&f[CONTACT]).all(|s| s.is_empty()) {
+        let checked = f[STEP]
+            .parse::<f64>()
+            .is_ok_and(|x| x.is_finite() && x >= 0.0);
+        if checked != step || (!step && !f[STEP].is_empty()) {
+            return Err("the step-check column".into());
+        }
+    } else if !(f[RESULTS].iter().chain(&f[CONTACT]))
+        .chain([&f[STEP]])
+        .all(|s| s.is_empty())
+    {
         return Err("a failed case with results".into());
     }
     Ok(k)
 }
 
 /// Read what `text` (the file at `path`) holds for the cases `want` (identity -> case) of the
-/// study `mark` (which measures load sharing if `sharing`). A last line without its newline
+/// study `mark` (which measures load sharing if `sharing`, checks the step if `step`). A last line without its newline
 /// is the tail of an interrupted write and is dropped; every whole row is validated against
 /// its case before it is trusted.
 pub(super) fn resume(
@@ -276,6 +286,7 @@ pub(super) fn resume(
     want: &HashMap<String, &Case>,
     mark: &StudyMark,
     sharing: bool,
+    step: bool,
 ) -> Result<Resume, SweepError> {
     let mut out = Resume {
         kept: format!("{HEADER}\n"),
@@ -307,7 +318,7 @@ pub(super) fn resume(
             out.foreign += 1;
             continue;
         };
-        match check(&f, case, sharing) {
+        match check(&f, case, sharing, step) {
             Ok(_) if !f[ERROR].is_empty() => {
                 if spoiled.insert(id) {
                     out.failed += 1;

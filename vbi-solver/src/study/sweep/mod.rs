@@ -36,7 +36,7 @@ use rayon::prelude::*;
 
 use crate::crossing::load_sharing::{AxleSet, GroupSharing, LoadSharing, axle_sets};
 use crate::crossing::response::{CrossError, TyreForces, cross_observed};
-use crate::crossing::scenario::Scenario;
+use crate::crossing::scenario::{STEP_CHECK_TOLERANCE, Scenario};
 use crate::crossing::torsion::SpanTorsion;
 use crate::files::FileError;
 use crate::study::batch::{
@@ -269,6 +269,10 @@ pub struct SweepReport {
     /// in `lift_off`): their DAFs are those of a model that held the tyre to the road, and
     /// should not be taken at face value.
     pub lifted_cases: usize,
+    /// Cases in the file whose step check (a study with `check_step`) moved a span's DAF by
+    /// more than [`STEP_CHECK_TOLERANCE`] (column `step_daf_change`): their step is too
+    /// coarse for these numbers.
+    pub step_failed_cases: usize,
 }
 
 /// The error of a [`VehicleResolver`]: whatever the caller's resolver reports.
@@ -462,8 +466,10 @@ pub fn sweep_with_progress(
         } else {
             ""
         };
+        // A checked step adds a column.
+        let step = if study.check_step { " check_step" } else { "" };
         c.id = stable_id(&format!(
-            "{} {m:?}{bridge}{sharing}",
+            "{} {m:?}{bridge}{sharing}{step}",
             case_identity(&c.scenario, &mut digests)?
         ));
     }
@@ -491,7 +497,14 @@ pub fn sweep_with_progress(
     let ncases = want.len();
 
     let (mut journal, text) = Journal::open(&opts.out)?;
-    let state = resume(&opts.out, &text, &want, &mark, study.load_sharing)?;
+    let state = resume(
+        &opts.out,
+        &text,
+        &want,
+        &mark,
+        study.load_sharing,
+        study.check_step,
+    )?;
     if state.foreign > 0 && !opts.discard_stale {
         return Err(SweepError::Stale {
             path: opts.out.display().to_string(),
@@ -591,6 +604,7 @@ pub fn sweep_with_progress(
         let vehicles = &vehicles;
         let sets = &sets;
         let (stop, mark) = (&stop, &mark);
+        let check = study.check_step;
         scope.spawn(move || {
             pool.install(|| {
                 bundles.par_iter().for_each_with(tx, |tx, b| {
@@ -600,11 +614,21 @@ pub fn sweep_with_progress(
                     let items = &work[b.clone()];
                     let s0 = &items[0].1[0].scenario;
                     let v = &vehicles[&key(s0)];
-                    let results = match (sets.get(&s0.vehicle), items) {
+                    let mut results = match (sets.get(&s0.vehicle), items) {
                         (Some(sets), [(_, cs, _)]) => vec![run_sharing(cs, v, sets)],
                         (_, [(mode, cs, n_max)]) => vec![run_item(*mode, cs, *n_max, v)],
                         _ => run_bundle(items, v),
                     };
+                    if check {
+                        for (r, (mode, cs, n_max)) in results.iter_mut().zip(items) {
+                            if let Ok(got) = r {
+                                match check_step(*mode, cs, *n_max, v, got) {
+                                    Ok(changes) => got.step_change = changes,
+                                    Err(e) => *r = Err(e),
+                                }
+                            }
+                        }
+                    }
                     for ((w, (_, cs, _)), result) in b.clone().zip(items).zip(results) {
                         let msg = result.map(|r| {
                             let mut text = String::new();
@@ -612,7 +636,10 @@ pub fn sweep_with_progress(
                                 let sharing = r.sharing.get(i).map(Vec::as_slice);
                                 let torsion = r.torsion.get(i).map_or(&[][..], Vec::as_slice);
                                 let tyres = &r.tyres[i];
-                                text.push_str(&rows(c, mark, r.dt, sp, torsion, sharing, tyres));
+                                let step = r.step_change.get(i).copied();
+                                text.push_str(&rows(
+                                    c, mark, r.dt, sp, torsion, sharing, tyres, step,
+                                ));
                             }
                             (text, r.crossings, r.steps)
                         });
@@ -686,7 +713,12 @@ pub fn sweep_with_progress(
     journal.sync()?;
     report.complete = report.resumed + report.computed == ncases;
     let text = journal.text()?;
-    report.lifted_cases = lifted_cases(&text);
+    report.lifted_cases = flagged_cases(&text, |f| !f[table::CONTACT.start + 1].is_empty());
+    report.step_failed_cases = flagged_cases(&text, |f| {
+        f[table::STEP]
+            .parse::<f64>()
+            .is_ok_and(|x| x > STEP_CHECK_TOLERANCE)
+    });
     if report.resumed + report.computed + report.failed == ncases {
         journal.replace(&sorted(&text))?;
         if report.complete && study.realizations > 1 {
@@ -698,16 +730,46 @@ pub fn sweep_with_progress(
     Ok(report)
 }
 
-/// The number of cases of sweep text `text` whose rows name a tyre that lifted off.
-fn lifted_cases(text: &str) -> usize {
-    let lift = table::CONTACT.start + 1;
+/// The number of cases of sweep text `text` with a row that `flagged` holds for (given the
+/// row's fields).
+fn flagged_cases(text: &str, flagged: impl Fn(&[&str]) -> bool) -> usize {
     (text.lines().skip(1))
         .filter_map(|l| {
             let f: Vec<&str> = l.split(',').collect();
-            (f.len() == table::COLUMNS && !f[lift].is_empty()).then(|| f[table::CASE_ID])
+            (f.len() == table::COLUMNS && flagged(&f)).then(|| f[table::CASE_ID])
         })
         .collect::<HashSet<_>>()
         .len()
+}
+
+/// The step check of a work item's cases `cs` that gave `got`: the item crossed again at
+/// twice its step, and per case the largest change of a span's DAF between the two, as
+/// `vbi run` checks its step ([`crate::crossing::scenario::StepCheck`]). The coarse run goes
+/// the way the item went (superposed, branched or direct); a load-sharing item's coarse run
+/// is the same crossing without the watch.
+fn check_step(
+    mode: Mode,
+    cs: &[&Case],
+    n_max: usize,
+    v: &LinearVehicle,
+    got: &ItemResult,
+) -> Result<Vec<f64>, BatchError> {
+    let coarse: Vec<Case> = (cs.iter())
+        .map(|c| {
+            let mut c = (*c).clone();
+            c.scenario.dt_s = Some(2.0 * got.dt);
+            c
+        })
+        .collect();
+    let coarse: Vec<&Case> = coarse.iter().collect();
+    let other = run_item(mode, &coarse, n_max, v)?;
+    Ok((got.spans.iter().zip(&other.spans))
+        .map(|(a, b)| {
+            (a.iter().zip(b))
+                .map(|(a, b)| (a.daf - b.daf).abs())
+                .fold(0.0, f64::max)
+        })
+        .collect())
 }
 
 /// What one work item gives: its time step, each case's span results and tyre forces (and
@@ -716,6 +778,8 @@ struct ItemResult {
     dt: f64,
     spans: Vec<Vec<crate::crossing::response::SpanResult>>,
     tyres: Vec<Vec<TyreForces>>,
+    /// Each case's step check when the study makes it ([`check_step`]; empty otherwise).
+    step_change: Vec<f64>,
     /// Each case's torsional results where its crossing was its own (empty otherwise).
     torsion: Vec<Vec<SpanTorsion>>,
     sharing: Vec<Vec<GroupSharing>>,
@@ -735,6 +799,7 @@ fn run_sharing(
         dt: 0.0,
         spans: Vec::with_capacity(cs.len()),
         tyres: Vec::with_capacity(cs.len()),
+        step_change: Vec::new(),
         torsion: Vec::with_capacity(cs.len()),
         sharing: Vec::with_capacity(cs.len()),
         crossings: 0,
@@ -972,6 +1037,7 @@ fn item_result(
         dt,
         spans: g.case_results,
         tyres: g.tyres,
+        step_change: Vec::new(),
         torsion,
         sharing: Vec::new(),
         crossings: n,

@@ -14,7 +14,7 @@ use crate::crossing::torsion::SpanTorsion;
 use crate::study::Case;
 
 /// Columns of a sweep file.
-pub const HEADER: &str = "case,case_id,bridge_id,vehicle,static_loads,bridge,bridge_file,spans,span_length_m,mass_per_length_kg_m,flexural_rigidity_nm2,modes,damping_ratio,speed_kmh,hog_mm,hog_csv,roughness,roughness_joints,realization,seed,profile_csv,approach_m,departure_m,dt_s,static_method,span,daf,daf_deflection,max_total_moment_nm,max_static_moment_nm,max_total_deflection_m,max_static_deflection_m,max_abs_acceleration_ms2,error,study_id,study_cases,platoon,gap_m,lane_offset_m,torsional_rigidity_nm2,polar_inertia_kg_m,roughness_tracks,max_abs_twist_rad,max_static_abs_twist_rad,max_left_edge_moment_nm,left_edge_daf,max_right_edge_moment_nm,right_edge_daf,lsc_max,peak_dlsc_max,load_sharing,min_tyre_force_ratio,lift_off";
+pub const HEADER: &str = "case,case_id,bridge_id,vehicle,static_loads,bridge,bridge_file,spans,span_length_m,mass_per_length_kg_m,flexural_rigidity_nm2,modes,damping_ratio,speed_kmh,hog_mm,hog_csv,roughness,roughness_joints,realization,seed,profile_csv,approach_m,departure_m,dt_s,static_method,span,daf,daf_deflection,max_total_moment_nm,max_static_moment_nm,max_total_deflection_m,max_static_deflection_m,max_abs_acceleration_ms2,error,study_id,study_cases,platoon,gap_m,lane_offset_m,torsional_rigidity_nm2,polar_inertia_kg_m,roughness_tracks,max_abs_twist_rad,max_static_abs_twist_rad,max_left_edge_moment_nm,left_edge_daf,max_right_edge_moment_nm,right_edge_daf,lsc_max,peak_dlsc_max,load_sharing,min_tyre_force_ratio,lift_off,step_daf_change";
 
 /// The header before the bridge columns (`bridge_id`, `bridge`, `bridge_file`) and per-span
 /// properties: recognized only to say why such a file is refused.
@@ -28,16 +28,16 @@ const HEADER_BEFORE_TRAFFIC: &str = "case,case_id,bridge_id,vehicle,static_loads
 /// sharing: recognized only to say why such a file is refused.
 const HEADER_BEFORE_DECK: &str = "case,case_id,bridge_id,vehicle,static_loads,bridge,bridge_file,spans,span_length_m,mass_per_length_kg_m,flexural_rigidity_nm2,modes,damping_ratio,speed_kmh,hog_mm,hog_csv,roughness,roughness_joints,realization,seed,profile_csv,approach_m,departure_m,dt_s,static_method,span,daf,daf_deflection,max_total_moment_nm,max_static_moment_nm,max_total_deflection_m,max_static_deflection_m,max_abs_acceleration_ms2,error,study_id,study_cases,platoon,gap_m";
 
-/// The header before the tyre-force columns (`min_tyre_force_ratio`, `lift_off`): recognized
-/// only to say why such a file is refused.
+/// The header before the tyre-force and step-check columns (`min_tyre_force_ratio`,
+/// `lift_off`, `step_daf_change`): recognized only to say why such a file is refused.
 const HEADER_BEFORE_CONTACT: &str = "case,case_id,bridge_id,vehicle,static_loads,bridge,bridge_file,spans,span_length_m,mass_per_length_kg_m,flexural_rigidity_nm2,modes,damping_ratio,speed_kmh,hog_mm,hog_csv,roughness,roughness_joints,realization,seed,profile_csv,approach_m,departure_m,dt_s,static_method,span,daf,daf_deflection,max_total_moment_nm,max_static_moment_nm,max_total_deflection_m,max_static_deflection_m,max_abs_acceleration_ms2,error,study_id,study_cases,platoon,gap_m,lane_offset_m,torsional_rigidity_nm2,polar_inertia_kg_m,roughness_tracks,max_abs_twist_rad,max_static_abs_twist_rad,max_left_edge_moment_nm,left_edge_daf,max_right_edge_moment_nm,right_edge_daf,lsc_max,peak_dlsc_max,load_sharing";
 
 /// Why a file whose first line is `head` (not [`HEADER`]) is not a sweep file of this version.
 pub(super) fn header_mismatch(head: &str) -> String {
     if head.trim_end() == HEADER_BEFORE_CONTACT {
-        "is a sweep file of an older vbi, without the tyre-force columns \
-         (min_tyre_force_ratio, lift_off): its rows cannot say whether a tyre lifted off the \
-         road. Run the study again into a new file"
+        "is a sweep file of an older vbi, without the tyre-force and step-check columns \
+         (min_tyre_force_ratio, lift_off, step_daf_change): its rows cannot say whether a tyre \
+         lifted off the road. Run the study again into a new file"
             .into()
     } else if head.trim_end() == HEADER_BEFORE_BRIDGES {
         "is a sweep file of an older vbi, without the bridge columns (bridge_id, bridge, \
@@ -60,7 +60,7 @@ pub(super) fn header_mismatch(head: &str) -> String {
 }
 
 /// Number of columns of [`HEADER`].
-pub const COLUMNS: usize = 53;
+pub const COLUMNS: usize = 54;
 /// Column of the case index.
 pub(super) const CASE: usize = 0;
 /// Column of the case identity.
@@ -96,6 +96,9 @@ pub(super) const SHARING: std::ops::Range<usize> = 48..51;
 /// the crossing, and the tyres that lifted off (empty when none did; always empty with
 /// separating tyres, which leave the road instead). Empty for a failed case.
 pub(super) const CONTACT: std::ops::Range<usize> = 51..53;
+/// The step-check column, last: the largest change of a span's DAF between the case's step
+/// and twice it (empty unless the study checks the step, and for a failed case).
+pub(super) const STEP: usize = 53;
 
 /// Whether a case's rows carry the torsional results: simple spans with torsion data or the
 /// deck's girders (such cases run directly, the one way that computes them).
@@ -288,7 +291,9 @@ pub(super) fn contact_columns(tyres: &[TyreForces]) -> [String; 2] {
 
 /// Format one case's rows: its spans' results, their torsional results (where the case
 /// [`has_deck_results`]; `torsion` per span), the load sharing of its vehicle's groups
-/// when measured, and its tyre forces (whether a tyre lifted off, [`CONTACT`]).
+/// when measured, its tyre forces (whether a tyre lifted off, [`CONTACT`]) and its step
+/// check when made ([`STEP`]).
+#[allow(clippy::too_many_arguments)]
 pub fn rows(
     case: &Case,
     study: &StudyMark,
@@ -297,16 +302,18 @@ pub fn rows(
     torsion: &[SpanTorsion],
     sharing: Option<&[GroupSharing]>,
     tyres: &[TyreForces],
+    step_change: Option<f64>,
 ) -> String {
     let mut out = String::new();
     let sharing = sharing_columns(sharing).join(",");
     let contact = contact_columns(tyres).join(",");
+    let step = step_change.map_or(String::new(), |x| x.to_string());
     let deck = has_deck_results(&case.scenario);
     for r in spans {
         let t = torsion.iter().find(|t| t.index == r.index).filter(|_| deck);
         let _ = writeln!(
             out,
-            "{},{},{},{},{},{},{},{},,{},{},{},{},{},{sharing},{contact}",
+            "{},{},{},{},{},{},{},{},,{},{},{},{},{},{sharing},{contact},{step}",
             inputs(case, r.index, Some(dt)).join(","),
             r.daf,
             r.daf_deflection,
@@ -339,7 +346,7 @@ pub fn failed_rows(case: &Case, study: &StudyMark, reason: &str) -> String {
             study.cases,
             traffic_inputs(case).join(","),
             deck_inputs(case).join(","),
-            ",".repeat(TORSION.len() + SHARING.len() + CONTACT.len()),
+            ",".repeat(TORSION.len() + SHARING.len() + CONTACT.len() + 1),
         );
     }
     out
@@ -532,6 +539,7 @@ mod tests {
         );
         assert_eq!(&h[SHARING], ["lsc_max", "peak_dlsc_max", "load_sharing"]);
         assert_eq!(&h[CONTACT], ["min_tyre_force_ratio", "lift_off"]);
-        assert_eq!(CONTACT.end, COLUMNS);
+        assert_eq!((h[STEP], STEP), ("step_daf_change", CONTACT.end));
+        assert_eq!(STEP + 1, COLUMNS);
     }
 }

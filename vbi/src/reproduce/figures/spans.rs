@@ -7,7 +7,7 @@ use crate::plot::{Heatmap, Panel};
 
 use super::super::ReproduceError;
 use super::super::data::{Data, ROADS, Row, grid, sel};
-use super::super::lift_off::road_cell;
+use super::super::flags::road_cell;
 use super::super::paper::{FIG8, FIG9, LABELS, Statements, VEHICLES};
 use super::super::peaks::{LENGTH_WINDOW, MIN_PEAK_SPEED_KMH, SPEED_WINDOW, list, peaks};
 use super::super::studies::{base_hog, known, num, step};
