@@ -14,9 +14,9 @@ fn step_failed(r: &Row) -> bool {
     r.step_change > STEP_CHECK_TOLERANCE
 }
 
-/// Per (vehicle, road) of a data set: its cases, the flagged ones, their speeds, and the
-/// extreme of the flag's value over them.
-type Cell = (usize, usize, Vec<f64>, f64);
+/// Per (vehicle, road) of a data set: its cases, the flagged ones, their speeds and span
+/// lengths, and the extreme of the flag's value over them.
+type Cell = (usize, usize, Vec<(f64, f64)>, f64);
 
 /// The data sets with a flagged case, each with its cells by (vehicle, road).
 type Sets<'a> = Vec<(&'a str, BTreeMap<(&'a str, &'a str), Cell>)>;
@@ -48,7 +48,7 @@ fn count(
             c.0 += 1;
             if flagged(r) {
                 c.1 += 1;
-                c.2.push(r.speed);
+                c.2.push((r.speed, r.length));
                 c.3 = if least {
                     c.3.min(value(r))
                 } else {
@@ -66,18 +66,25 @@ fn count(
 /// The table rows of `sets`.
 fn table(md: &mut String, sets: &Sets<'_>) {
     for (name, cells) in sets {
-        for ((vehicle, road), (n, k, speeds, x)) in cells.iter().filter(|c| c.1.1 > 0) {
-            let (lo, hi) = speeds
-                .iter()
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |a, &v| {
-                    (a.0.min(v), a.1.max(v))
-                });
+        for ((vehicle, road), (n, k, at, x)) in cells.iter().filter(|c| c.1.1 > 0) {
+            // A range as `lo-hi`, or its one value.
+            let range = |v: fn(&(f64, f64)) -> f64| {
+                let (lo, hi) = (at.iter().map(v))
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |a, v| {
+                        (a.0.min(v), a.1.max(v))
+                    });
+                if lo == hi {
+                    num(lo)
+                } else {
+                    format!("{}-{}", num(lo), num(hi))
+                }
+            };
             let _ = writeln!(
                 md,
-                "| {name} | {vehicle} | {} | {k} | {n} | {}-{} | {x:.3} |",
+                "| {name} | {vehicle} | {} | {k} | {n} | {} | {} | {x:.3} |",
                 road_label(road),
-                num(lo),
-                num(hi)
+                range(|a| a.0),
+                range(|a| a.1)
             );
         }
     }
@@ -99,8 +106,8 @@ pub(crate) fn section(data: &Data) -> String {
              vehicle (the sweep files name the tyres in `lift_off`; `min_tyre_force_ratio` is \
              the least force over static load, below 0 a pull). `contact: Separating` lets \
              tyres leave the road instead (docs/concepts.md, \"Contact: separating tyres\").\n\n\
-             | data set | vehicle | road | cases that lift off | of | speeds, km/h | least force / static load |\n\
-             |---|---|---|---|---|---|---|\n",
+             | data set | vehicle | road | cases that lift off | of | speeds, km/h | span lengths, m | least force / static load |\n\
+             |---|---|---|---|---|---|---|---|\n",
         );
         table(&mut md, &lifted);
         md.push('\n');
@@ -113,8 +120,8 @@ pub(crate) fn section(data: &Data) -> String {
              cases a span's DAF moved by more than {} between the two, so their DAFs at the \
              default step are not converged to that tolerance (`vbi run` halves the step for \
              them; a sweep keeps it and says so).\n\n\
-             | data set | vehicle | road | cases whose step check fails | of | speeds, km/h | largest DAF change |\n\
-             |---|---|---|---|---|---|---|\n",
+             | data set | vehicle | road | cases whose step check fails | of | speeds, km/h | span lengths, m | largest DAF change |\n\
+             |---|---|---|---|---|---|---|---|\n",
             num(STEP_CHECK_TOLERANCE)
         );
         table(&mut md, &coarse);

@@ -320,11 +320,11 @@ mod tests {
         data.insert("viaduct_speed".into(), rows.clone());
         let md = flags::section(&data);
         assert!(
-            md.contains("| viaduct_speed | sa5 | Class B road | 2 | 3 | 80-100 | -0.300 |"),
+            md.contains("| viaduct_speed | sa5 | Class B road | 2 | 3 | 80-100 | 28 | -0.300 |"),
             "{md}"
         );
         assert!(
-            md.contains("| viaduct_speed | sa5 | Class B road | 1 | 3 | 60-60 | 0.020 |"),
+            md.contains("| viaduct_speed | sa5 | Class B road | 1 | 3 | 60 | 28 | 0.020 |"),
             "{md}"
         );
         assert!(!md.contains("smooth road"), "{md}");

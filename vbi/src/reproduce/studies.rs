@@ -213,6 +213,12 @@ pub(crate) fn assumptions(names: &[&str], tyre_damping: f64) -> String {
     let rho = shared(names, |s| num(s.base.mass_per_length_kg_m));
     let ei = shared(names, |s| format!("{:e}", s.base.flexural_rigidity_nm2));
     let dt = shared(names, |s| match s.base.dt_s {
+        None if s.check_step => {
+            "the time step of `integrate::default_dt` (written per row in the data), \
+            each case's checked by a second crossing at twice it (`step_daf_change`, \
+            \"Flagged cases\" below)"
+                .into()
+        }
         None => "the time step of `integrate::default_dt` (written per row in the data)".into(),
         Some(dt) => format!("a time step of {} ms", num(dt * 1e3)),
     });

@@ -623,7 +623,11 @@ pub fn sweep_with_progress(
                         for (r, (mode, cs, n_max)) in results.iter_mut().zip(items) {
                             if let Ok(got) = r {
                                 match check_step(*mode, cs, *n_max, v, got) {
-                                    Ok(changes) => got.step_change = changes,
+                                    Ok((changes, crossings, steps)) => {
+                                        got.step_change = changes;
+                                        got.crossings += crossings;
+                                        got.steps += steps;
+                                    }
                                     Err(e) => *r = Err(e),
                                 }
                             }
@@ -746,14 +750,14 @@ fn flagged_cases(text: &str, flagged: impl Fn(&[&str]) -> bool) -> usize {
 /// twice its step, and per case the largest change of a span's DAF between the two, as
 /// `vbi run` checks its step ([`crate::crossing::scenario::StepCheck`]). The coarse run goes
 /// the way the item went (superposed, branched or direct); a load-sharing item's coarse run
-/// is the same crossing without the watch.
+/// is the same crossing without the watch. With the crossings and steps the check took.
 fn check_step(
     mode: Mode,
     cs: &[&Case],
     n_max: usize,
     v: &LinearVehicle,
     got: &ItemResult,
-) -> Result<Vec<f64>, BatchError> {
+) -> Result<(Vec<f64>, usize, u64), BatchError> {
     let coarse: Vec<Case> = (cs.iter())
         .map(|c| {
             let mut c = (*c).clone();
@@ -763,13 +767,14 @@ fn check_step(
         .collect();
     let coarse: Vec<&Case> = coarse.iter().collect();
     let other = run_item(mode, &coarse, n_max, v)?;
-    Ok((got.spans.iter().zip(&other.spans))
+    let changes = (got.spans.iter().zip(&other.spans))
         .map(|(a, b)| {
             (a.iter().zip(b))
                 .map(|(a, b)| (a.daf - b.daf).abs())
                 .fold(0.0, f64::max)
         })
-        .collect())
+        .collect();
+    Ok((changes, other.crossings, other.steps))
 }
 
 /// What one work item gives: its time step, each case's span results and tyre forces (and
