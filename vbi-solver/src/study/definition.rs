@@ -162,10 +162,11 @@ pub struct Study {
     #[serde(skip_serializing_if = "std::ops::Not::not")]
     pub load_sharing: bool,
     /// Also check each case's time step as `vbi run` does: every case crossed again at twice
-    /// its step, the largest change of a span's DAF between the two in the sweep file's
-    /// `step_daf_change` column (empty when not checked). A change beyond
-    /// [`crate::crossing::scenario::STEP_CHECK_TOLERANCE`] flags the case (`vbi run` would
-    /// halve the step; a sweep keeps its step and says so). Costs about half again.
+    /// its step, and where a span's DAF moves by more than
+    /// [`crate::crossing::scenario::STEP_CHECK_TOLERANCE`] the default step halved until two
+    /// steps agree (a `dt_s` of the study's own is kept). The sweep file's `step_daf_change`
+    /// column gives the last change (empty when not checked); one still beyond the tolerance
+    /// flags the case. Costs about half again, and twice more for each halving.
     #[serde(skip_serializing_if = "std::ops::Not::not")]
     pub check_step: bool,
 }

@@ -1104,8 +1104,8 @@ fn superposed_groups_and_prefix_viaducts_in_lanes_are_their_steppers_alone() {
 /// its own crossing): `lift_off` names the tyres that lift off in the case's own crossing
 /// (`batch::direct`, as `vbi run` crosses it) and `min_tyre_force_ratio` is that crossing's
 /// least force over static load. The report counts the flagged cases. The studies also check
-/// the step: each case's `step_daf_change` is that of its own crossings at its step and twice
-/// it, whichever way the sweep went. The tolerance: the
+/// the step: each case's `step_daf_change` is that of its own crossings at the step its rows
+/// kept and twice it, whichever way the sweep went. The tolerance: the
 /// superposed and branched forces agree with the direct crossing to about 1e-12 of the
 /// static load (the same round-off as their DAFs, `superposition_equals_direct_runs`); 1e-9
 /// leaves room and is far below any force that matters (a ratio of 1e-9 is 0.05 N).
@@ -1166,7 +1166,19 @@ fn sweep_rows_flag_the_tyres_that_lift_off() {
             t.col("lift_off").unwrap(),
         );
         for c in st.cases().unwrap() {
-            let run = direct(&c.scenario, &v).unwrap();
+            let rows = case_rows(&t, c.index);
+            assert_eq!(rows.len(), c.scenario.spans, "{} case {}", st.name, c.index);
+            // The case's own crossings at the step its rows kept (the check may have halved
+            // the default) and twice it.
+            let at = |dt: f64| {
+                let s = Scenario {
+                    dt_s: Some(dt),
+                    ..c.scenario.clone()
+                };
+                direct(&s, &v).unwrap()
+            };
+            let dt: f64 = rows[0][t.col("dt_s").unwrap()].parse().unwrap();
+            let (run, coarse) = (at(dt), at(2.0 * dt));
             let names: Vec<&str> = run.lifted_tyres().map(|t| t.axle.as_str()).collect();
             let ratio = (run.tyres.iter())
                 .map(|t| t.min_force_n / t.static_load_n)
@@ -1176,16 +1188,6 @@ fn sweep_rows_flag_the_tyres_that_lift_off() {
             } else {
                 lifted += 1;
             }
-            let rows = case_rows(&t, c.index);
-            assert_eq!(rows.len(), c.scenario.spans, "{} case {}", st.name, c.index);
-            let coarse = direct(
-                &Scenario {
-                    dt_s: Some(2.0 * run.dt),
-                    ..c.scenario.clone()
-                },
-                &v,
-            )
-            .unwrap();
             let step = (run.span_results.iter().zip(&coarse.span_results))
                 .map(|(a, b)| (a.daf - b.daf).abs())
                 .fold(0.0, f64::max);

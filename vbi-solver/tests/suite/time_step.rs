@@ -193,14 +193,15 @@ fn a_user_step_that_jumps_a_span_is_refused_naming_dt() {
     assert!(e.contains("`dt` = 0.005") && e.contains("per step"), "{e}");
 }
 
-/// A sweep that checks the step (`check_step`) gives each case the largest change of a span's
-/// DAF between its step and twice it, that of the crossings at those steps, and counts the
-/// cases beyond the tolerance: the stiff-tyred B-double, whose default step `vbi run` halves,
-/// is flagged, the paper's B-double is not; a sweep that does not check leaves the column
-/// empty. Reproduces: the sweep wrote the stiff B-double's DAF at a default step that the
-/// check of `vbi run` refuses (and halves), with no word.
+/// A sweep that checks the step (`check_step`) makes the check `vbi run` makes: the
+/// stiff-tyred B-double, whose default step fails it, has its step halved until two steps
+/// agree, and its rows are then `vbi run`'s (the same step, the same DAFs, bit for bit, and the
+/// change of the check); the paper's B-double keeps the default step. With a step of the
+/// study's own the step is kept and a failure is flagged and counted. A sweep that does not
+/// check leaves the column empty. Reproduces: the sweep wrote the stiff B-double's DAF at a
+/// default step that the check of `vbi run` refuses (and halves), with no word.
 #[test]
-fn a_sweep_that_checks_the_step_flags_a_step_too_coarse() {
+fn a_sweep_that_checks_the_step_halves_it_as_vbi_run_does() {
     use vbi_solver::study::Study;
     use vbi_solver::study::sweep::{SweepOptions, SweepTable, resolve_vehicle, sweep};
     let dir = tempfile::tempdir().unwrap();
@@ -214,64 +215,75 @@ fn a_sweep_that_checks_the_step_flags_a_step_too_coarse() {
         check_step: true,
         ..Study::default()
     };
-    let out = dir.path().join("s.csv");
-    let opts = |out: &std::path::Path| SweepOptions {
-        out: out.to_path_buf(),
+    let opts = |name: &str| SweepOptions {
+        out: dir.path().join(name),
         threads: Some(2),
         ..SweepOptions::default()
     };
-    let report = sweep(&st, &opts(&out), &resolve_vehicle).unwrap();
-    assert_eq!(report.step_failed_cases, 1);
-    let t = SweepTable::read(&out).unwrap();
-    let (cv, cd, cs) = (
-        t.col("vehicle").unwrap(),
-        t.col("dt_s").unwrap(),
-        t.col("step_daf_change").unwrap(),
-    );
-    for (vehicle, fails) in [(stiff.as_str(), true), ("b-double", false)] {
-        let rows: Vec<&Vec<String>> = t.rows.iter().filter(|r| r[cv] == vehicle).collect();
+    let report = sweep(&st, &opts("s.csv"), &resolve_vehicle).unwrap();
+    assert_eq!(report.step_failed_cases, 0);
+    let t = SweepTable::read(&dir.path().join("s.csv")).unwrap();
+    let col = |n: &str| t.col(n).unwrap();
+    // The stiff B-double's default step, which the check halves.
+    let mut default_dt = 0.0;
+    for (vehicle, halved) in [(stiff.as_str(), true), ("b-double", false)] {
+        let rows: Vec<&Vec<String>> = t
+            .rows
+            .iter()
+            .filter(|r| r[col("vehicle")] == vehicle)
+            .collect();
         assert_eq!(rows.len(), 3, "{vehicle}");
-        let change: f64 = rows[0][cs].parse().unwrap();
-        let dt: f64 = rows[0][cd].parse().unwrap();
-        // The change is that of the two crossings (the sweep's crossings are those of
-        // `cross`, bit for bit; 1e-12 leaves room for none of it).
-        let s = Scenario {
+        let run = Scenario {
             vehicle: vehicle.into(),
             ..st.base.clone()
-        };
-        let at = |dt: f64| {
-            let mut s = s.clone();
-            s.dt_s = Some(dt);
-            cross(&s.system().unwrap(), &s.options(false))
-                .unwrap()
-                .span_results
-        };
-        let (fine, coarse) = (at(dt), at(2.0 * dt));
-        let want = (fine.iter().zip(&coarse))
-            .map(|(a, b)| (a.daf - b.daf).abs())
-            .fold(0.0, f64::max);
-        assert!(
-            (change - want).abs() <= 1e-12,
-            "{vehicle}: {change} vs {want}"
-        );
-        assert_eq!(change > STEP_CHECK_TOLERANCE, fails, "{vehicle}: {change}");
-        assert!(
-            rows.iter().all(|r| r[cs] == rows[0][cs]),
-            "one check a case"
-        );
+        }
+        .run(false)
+        .unwrap();
+        let check = &run.step_check;
+        assert_eq!(check.halvings > 0, halved, "{vehicle}: {check:?}");
+        if halved {
+            default_dt = check.dt_s * 2f64.powi(check.halvings as i32);
+        }
+        let num = |r: &Vec<String>, n: &str| r[col(n)].parse::<f64>().unwrap();
+        for (r, s) in rows.iter().zip(&run.crossing.span_results) {
+            assert_eq!(num(r, "dt_s"), check.dt_s, "{vehicle}");
+            assert_eq!(num(r, "daf"), s.daf, "{vehicle} span {}", s.index);
+            assert_eq!(num(r, "step_daf_change"), check.max_daf_change, "{vehicle}");
+        }
     }
+    // A step of the study's own, the stiff B-double's default one: kept, and that case
+    // flagged.
+    let own = Study {
+        base: Scenario {
+            dt_s: Some(default_dt),
+            ..st.base.clone()
+        },
+        ..st.clone()
+    };
+    let r = sweep(&own, &opts("o.csv"), &resolve_vehicle).unwrap();
+    assert_eq!(r.step_failed_cases, 1);
+    let t = SweepTable::read(&dir.path().join("o.csv")).unwrap();
+    assert!(
+        t.rows
+            .iter()
+            .all(|r| r[col("dt_s")] == default_dt.to_string())
+    );
+    let stiff_change: f64 = (t.rows.iter())
+        .find(|r| r[col("vehicle")] == stiff)
+        .map(|r| r[col("step_daf_change")].parse().unwrap())
+        .unwrap();
+    assert!(stiff_change > STEP_CHECK_TOLERANCE, "{stiff_change}");
     // Unchecked: the column is empty, and the file of a checked study is not resumed by it.
     let plain = Study {
         check_step: false,
         ..st.clone()
     };
-    let out2 = dir.path().join("p.csv");
-    let r = sweep(&plain, &opts(&out2), &resolve_vehicle).unwrap();
+    let r = sweep(&plain, &opts("p.csv"), &resolve_vehicle).unwrap();
     assert_eq!(r.step_failed_cases, 0);
-    let t2 = SweepTable::read(&out2).unwrap();
-    assert!(t2.rows.iter().all(|r| r[cs].is_empty()));
+    let t2 = SweepTable::read(&dir.path().join("p.csv")).unwrap();
+    assert!(t2.rows.iter().all(|r| r[col("step_daf_change")].is_empty()));
     assert!(
-        sweep(&plain, &opts(&out), &resolve_vehicle).is_err(),
+        sweep(&plain, &opts("s.csv"), &resolve_vehicle).is_err(),
         "another study's file"
     );
 }

@@ -108,8 +108,9 @@ pub struct SweepArgs {
     /// peak_dlsc_max, load_sharing); every case then runs directly.
     #[arg(long)]
     load_sharing: bool,
-    /// Also check each case's time step as `vbi run` does (crossed again at twice its step;
-    /// column step_daf_change): about half again the cost.
+    /// Also check each case's time step as `vbi run` does (crossed again at twice its step,
+    /// the default step halved until two steps agree; column step_daf_change): about half
+    /// again the cost.
     #[arg(long)]
     check_step: bool,
     /// Platoon sizes: each case runs that many copies of its vehicle (give --gap-m).
@@ -350,14 +351,15 @@ pub(crate) fn run(args: SweepArgs) -> Result<(), CliError> {
     if r.step_failed_cases > 0 {
         note!(
             "warning: {file}: on {} the step check moved a span's DAF by more than {} \
-             (column `step_daf_change`): the step is too coarse for them; set a smaller \
-             `dt_s` (`vbi run` halves its default step until two steps agree)",
+             (column `step_daf_change`) at the step kept (the study's own `dt_s`, or the \
+             default halved {} times): the step is too coarse for them; set a smaller `dt_s`",
             if r.step_failed_cases == 1 {
                 "1 case".to_string()
             } else {
                 format!("{} cases", r.step_failed_cases)
             },
-            vbi_solver::crossing::scenario::STEP_CHECK_TOLERANCE
+            vbi_solver::crossing::scenario::STEP_CHECK_TOLERANCE,
+            vbi_solver::crossing::scenario::MAX_STEP_HALVINGS
         );
     }
     if r.failed > 0 {

@@ -116,10 +116,10 @@ pub(crate) fn section(data: &Data) -> String {
         let _ = write!(
             md,
             "Steps too coarse. Every case's step is checked as `vbi run` checks it, by a \
-             second crossing at twice the step (`step_daf_change` in the sweep files); on these \
-             cases a span's DAF moved by more than {} between the two, so their DAFs at the \
-             default step are not converged to that tolerance (`vbi run` halves the step for \
-             them; a sweep keeps it and says so).\n\n\
+             second crossing at twice the step, the default step halved until two steps agree \
+             (`step_daf_change` in the sweep files); on these cases a span's DAF still moved by \
+             more than {} between the two after the last halving, so their DAFs are not \
+             converged to that tolerance.\n\n\
              | data set | vehicle | road | cases whose step check fails | of | speeds, km/h | span lengths, m | largest DAF change |\n\
              |---|---|---|---|---|---|---|---|\n",
             num(STEP_CHECK_TOLERANCE)

@@ -36,7 +36,7 @@ use rayon::prelude::*;
 
 use crate::crossing::load_sharing::{AxleSet, GroupSharing, LoadSharing, axle_sets};
 use crate::crossing::response::{CrossError, TyreForces, cross_observed};
-use crate::crossing::scenario::{STEP_CHECK_TOLERANCE, Scenario};
+use crate::crossing::scenario::{MAX_STEP_HALVINGS, STEP_CHECK_TOLERANCE, Scenario};
 use crate::crossing::torsion::SpanTorsion;
 use crate::files::FileError;
 use crate::study::batch::{
@@ -270,8 +270,9 @@ pub struct SweepReport {
     /// should not be taken at face value.
     pub lifted_cases: usize,
     /// Cases in the file whose step check (a study with `check_step`) moved a span's DAF by
-    /// more than [`STEP_CHECK_TOLERANCE`] (column `step_daf_change`): their step is too
-    /// coarse for these numbers.
+    /// more than [`STEP_CHECK_TOLERANCE`] (column `step_daf_change`) at the step they kept (the
+    /// study's own `dt_s`, or the default halved [`MAX_STEP_HALVINGS`] times): their step is
+    /// too coarse for these numbers.
     pub step_failed_cases: usize,
 }
 
@@ -620,16 +621,12 @@ pub fn sweep_with_progress(
                         _ => run_bundle(items, v),
                     };
                     if check {
+                        let sets = sets.get(&s0.vehicle).map(Vec::as_slice);
                         for (r, (mode, cs, n_max)) in results.iter_mut().zip(items) {
-                            if let Ok(got) = r {
-                                match check_step(*mode, cs, *n_max, v, got) {
-                                    Ok((changes, crossings, steps)) => {
-                                        got.step_change = changes;
-                                        got.crossings += crossings;
-                                        got.steps += steps;
-                                    }
-                                    Err(e) => *r = Err(e),
-                                }
+                            if let Ok(got) = r
+                                && let Err(e) = check_step(*mode, cs, *n_max, v, sets, got)
+                            {
+                                *r = Err(e);
                             }
                         }
                     }
@@ -746,35 +743,65 @@ fn flagged_cases(text: &str, flagged: impl Fn(&[&str]) -> bool) -> usize {
         .len()
 }
 
-/// The step check of a work item's cases `cs` that gave `got`: the item crossed again at
-/// twice its step, and per case the largest change of a span's DAF between the two, as
-/// `vbi run` checks its step ([`crate::crossing::scenario::StepCheck`]). The coarse run goes
-/// the way the item went (superposed, branched or direct); a load-sharing item's coarse run
-/// is the same crossing without the watch. With the crossings and steps the check took.
+/// The step check of a work item's cases `cs` (measured for load sharing by `sets`) that gave
+/// `got`, made as `vbi run` makes it ([`crate::crossing::scenario::StepCheck`]): the item
+/// crossed again at twice its step, and per case the largest change of a span's DAF between
+/// the two; while a case moves by more than [`STEP_CHECK_TOLERANCE`] and the step is the
+/// default rule's (no `dt_s` of the study's own), the step is halved and the item computed
+/// again, at most [`MAX_STEP_HALVINGS`] times. `got` becomes the result at the last step, with
+/// each case's change against twice it and the crossings and steps of every run. The runs go
+/// the way the item went (superposed, branched or direct), all its cases at one step.
 fn check_step(
     mode: Mode,
     cs: &[&Case],
     n_max: usize,
     v: &LinearVehicle,
-    got: &ItemResult,
-) -> Result<(Vec<f64>, usize, u64), BatchError> {
-    let coarse: Vec<Case> = (cs.iter())
-        .map(|c| {
-            let mut c = (*c).clone();
-            c.scenario.dt_s = Some(2.0 * got.dt);
-            c
-        })
-        .collect();
-    let coarse: Vec<&Case> = coarse.iter().collect();
-    let other = run_item(mode, &coarse, n_max, v)?;
-    let changes = (got.spans.iter().zip(&other.spans))
-        .map(|(a, b)| {
-            (a.iter().zip(b))
-                .map(|(a, b)| (a.daf - b.daf).abs())
-                .fold(0.0, f64::max)
-        })
-        .collect();
-    Ok((changes, other.crossings, other.steps))
+    sets: Option<&[AxleSet]>,
+    got: &mut ItemResult,
+) -> Result<(), BatchError> {
+    let at = |dt: f64| {
+        let cases: Vec<Case> = (cs.iter())
+            .map(|c| {
+                let mut c = (*c).clone();
+                c.scenario.dt_s = Some(dt);
+                c
+            })
+            .collect();
+        let cases: Vec<&Case> = cases.iter().collect();
+        match sets {
+            Some(sets) => run_sharing(&cases, v, sets),
+            None => run_item(mode, &cases, n_max, v),
+        }
+    };
+    let changes = |fine: &ItemResult, coarse: &ItemResult| -> Vec<f64> {
+        (fine.spans.iter().zip(&coarse.spans))
+            .map(|(a, b)| {
+                (a.iter().zip(b))
+                    .map(|(a, b)| (a.daf - b.daf).abs())
+                    .fold(0.0, f64::max)
+            })
+            .collect()
+    };
+    let own_step = cs[0].scenario.dt_s.is_some();
+    let coarse = at(2.0 * got.dt)?;
+    let (mut crossings, mut steps) = (got.crossings + coarse.crossings, got.steps + coarse.steps);
+    let mut moved = changes(got, &coarse);
+    let mut halvings = 0;
+    while !own_step
+        && halvings < MAX_STEP_HALVINGS
+        && moved.iter().any(|&x| x > STEP_CHECK_TOLERANCE)
+    {
+        let finer = at(got.dt / 2.0)?;
+        crossings += finer.crossings;
+        steps += finer.steps;
+        moved = changes(&finer, got);
+        *got = finer;
+        halvings += 1;
+    }
+    got.step_change = moved;
+    got.crossings = crossings;
+    got.steps = steps;
+    Ok(())
 }
 
 /// What one work item gives: its time step, each case's span results and tyre forces (and
