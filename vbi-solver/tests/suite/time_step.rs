@@ -273,6 +273,23 @@ fn a_sweep_that_checks_the_step_halves_it_as_vbi_run_does() {
         .map(|r| r[col("step_daf_change")].parse().unwrap())
         .unwrap();
     assert!(stiff_change > STEP_CHECK_TOLERANCE, "{stiff_change}");
+    // A step of its own whose double the integration refuses (the stiff tyres' quarter
+    // period is 0.4156 ms): compared with half of it instead, as `vbi run` compares it.
+    let near = Study {
+        base: Scenario {
+            dt_s: Some(4.0e-4),
+            ..st.base.clone()
+        },
+        vehicle: vec![stiff.clone()],
+        ..st.clone()
+    };
+    sweep(&near, &opts("n.csv"), &resolve_vehicle).unwrap();
+    let t = SweepTable::read(&dir.path().join("n.csv")).unwrap();
+    let run = near.cases().unwrap()[0].scenario.run(false).unwrap();
+    assert_eq!(run.step_check.compared_dt_s, 2.0e-4, "{:?}", run.step_check);
+    assert!(t.rows.iter().all(|r| {
+        r[col("step_daf_change")].parse::<f64>().unwrap() == run.step_check.max_daf_change
+    }));
     // Unchecked: the column is empty, and the file of a checked study is not resumed by it.
     let plain = Study {
         check_step: false,

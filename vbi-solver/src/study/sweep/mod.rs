@@ -34,6 +34,7 @@ use kane_core::StaticLoads;
 use kane_core::numeric::LinearVehicle;
 use rayon::prelude::*;
 
+use crate::crossing::integrate::IntegrationError;
 use crate::crossing::load_sharing::{AxleSet, GroupSharing, LoadSharing, axle_sets};
 use crate::crossing::response::{CrossError, TyreForces, cross_observed};
 use crate::crossing::scenario::{MAX_STEP_HALVINGS, STEP_CHECK_TOLERANCE, Scenario};
@@ -782,16 +783,48 @@ fn check_step(
             })
             .collect()
     };
+    // A step the integration refuses (twice a step near the quarter period of the highest
+    // frequency; half one near the most steps a crossing may take), as `vbi run` treats it.
+    let refused = |e: &BatchError| {
+        matches!(
+            e,
+            BatchError::Integration(IntegrationError::Parameter { field: "dt", .. })
+        )
+    };
     let own_step = cs[0].scenario.dt_s.is_some();
-    let coarse = at(2.0 * got.dt)?;
-    let (mut crossings, mut steps) = (got.crossings + coarse.crossings, got.steps + coarse.steps);
-    let mut moved = changes(got, &coarse);
+    let (mut crossings, mut steps) = (got.crossings, got.steps);
     let mut halvings = 0;
+    let mut moved = match at(2.0 * got.dt) {
+        Ok(coarse) => {
+            crossings += coarse.crossings;
+            steps += coarse.steps;
+            changes(got, &coarse)
+        }
+        // Twice the step is refused: compared with half of it instead, which becomes the
+        // result if the two differ (`vbi run` does the same).
+        Err(e) if refused(&e) => {
+            let finer = at(got.dt / 2.0)?;
+            crossings += finer.crossings;
+            steps += finer.steps;
+            let moved = changes(&finer, got);
+            if !own_step && moved.iter().any(|&x| x > STEP_CHECK_TOLERANCE) {
+                *got = finer;
+                halvings += 1;
+            }
+            moved
+        }
+        Err(e) => return Err(e),
+    };
     while !own_step
         && halvings < MAX_STEP_HALVINGS
         && moved.iter().any(|&x| x > STEP_CHECK_TOLERANCE)
     {
-        let finer = at(got.dt / 2.0)?;
+        let finer = match at(got.dt / 2.0) {
+            Ok(finer) => finer,
+            // No finer step is admitted: the step is kept, and the case flagged.
+            Err(e) if refused(&e) => break,
+            Err(e) => return Err(e),
+        };
         crossings += finer.crossings;
         steps += finer.steps;
         moved = changes(&finer, got);
