@@ -291,8 +291,8 @@ pub(super) fn contact_columns(tyres: &[TyreForces]) -> [String; 2] {
 
 /// Format one case's rows: its spans' results, their torsional results (where the case
 /// [`has_deck_results`]; `torsion` per span), the load sharing of its vehicle's groups
-/// when measured, its tyre forces (whether a tyre lifted off, [`CONTACT`]) and its step
-/// check when made ([`STEP`]).
+/// when measured, its tyre forces (whether a tyre lifted off: `min_tyre_force_ratio`,
+/// `lift_off`) and its step check when made (`step_daf_change`).
 #[allow(clippy::too_many_arguments)]
 pub fn rows(
     case: &Case,
