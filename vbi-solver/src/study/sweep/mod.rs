@@ -623,13 +623,7 @@ pub fn sweep_with_progress(
                     };
                     if check {
                         let sets = sets.get(&s0.vehicle).map(Vec::as_slice);
-                        for (r, (mode, cs, n_max)) in results.iter_mut().zip(items) {
-                            if let Ok(got) = r
-                                && let Err(e) = check_step(*mode, cs, *n_max, v, sets, got)
-                            {
-                                *r = Err(e);
-                            }
-                        }
+                        check_steps(items, &mut results, v, sets);
                     }
                     for ((w, (_, cs, _)), result) in b.clone().zip(items).zip(results) {
                         let msg = result.map(|r| {
@@ -744,34 +738,49 @@ fn flagged_cases(text: &str, flagged: impl Fn(&[&str]) -> bool) -> usize {
         .len()
 }
 
-/// The step check of a work item's cases `cs` (measured for load sharing by `sets`) that gave
-/// `got`, made as `vbi run` makes it ([`crate::crossing::scenario::StepCheck`]): the item
-/// crossed again at twice its step, and per case the largest change of a span's DAF between
-/// the two; while a case moves by more than [`STEP_CHECK_TOLERANCE`] and the step is the
-/// default rule's (no `dt_s` of the study's own), the step is halved and the item computed
-/// again, at most [`MAX_STEP_HALVINGS`] times. `got` becomes the result at the last step, with
-/// each case's change against twice it and the crossings and steps of every run. The runs go
-/// the way the item went (superposed, branched or direct), all its cases at one step.
-fn check_step(
-    mode: Mode,
-    cs: &[&Case],
-    n_max: usize,
+/// The step check of a bundle's work items `items`, which gave `results`, made as `vbi run`
+/// makes it ([`crate::crossing::scenario::StepCheck`]): each item crossed again at twice its
+/// step, and per case the largest change of a span's DAF between the two; while a case moves
+/// by more than [`STEP_CHECK_TOLERANCE`] and the step is the default rule's (no `dt_s` of the
+/// study's own), the step is halved and the item computed again, at most
+/// [`MAX_STEP_HALVINGS`] times. A doubled step that the integration refuses is compared with
+/// the halved one instead, and a halving it refuses stops, as in `vbi run`. Each result
+/// becomes the one at its last step, with each case's change against twice it and the
+/// crossings and steps of every run. The reruns go the way the items went (superposed,
+/// branched or direct, all cases of an item at one step), those of the bundle's items that
+/// run again together sharing the lanes (`run_bundle`, bit for bit the items alone); an item
+/// measured for load sharing (`sets`) is watched again.
+fn check_steps(
+    items: &[(Mode, Vec<&Case>, usize)],
+    results: &mut [Result<ItemResult, BatchError>],
     v: &LinearVehicle,
     sets: Option<&[AxleSet]>,
-    got: &mut ItemResult,
-) -> Result<(), BatchError> {
-    let at = |dt: f64| {
-        let cases: Vec<Case> = (cs.iter())
-            .map(|c| {
-                let mut c = (*c).clone();
-                c.scenario.dt_s = Some(dt);
-                c
+) {
+    // The items `list` (index, step) computed again at those steps.
+    let rerun = |list: &[(usize, f64)]| -> Vec<Result<ItemResult, BatchError>> {
+        if list.is_empty() {
+            return Vec::new();
+        }
+        let owned: Vec<Vec<Case>> = (list.iter())
+            .map(|&(i, dt)| {
+                (items[i].1.iter())
+                    .map(|c| {
+                        let mut c = (*c).clone();
+                        c.scenario.dt_s = Some(dt);
+                        c
+                    })
+                    .collect()
             })
             .collect();
-        let cases: Vec<&Case> = cases.iter().collect();
-        match sets {
-            Some(sets) => run_sharing(&cases, v, sets),
-            None => run_item(mode, &cases, n_max, v),
+        let at: Vec<(Mode, Vec<&Case>, usize)> = (list.iter().zip(&owned))
+            .map(|(&(i, _), cs)| (items[i].0, cs.iter().collect(), items[i].2))
+            .collect();
+        match (sets, at.as_slice()) {
+            (Some(sets), _) => (at.iter())
+                .map(|(_, cs, _)| run_sharing(cs, v, sets))
+                .collect(),
+            (None, [(mode, cs, n_max)]) => vec![run_item(*mode, cs, *n_max, v)],
+            (None, _) => run_bundle(&at, v),
         }
     };
     let changes = |fine: &ItemResult, coarse: &ItemResult| -> Vec<f64> {
@@ -784,57 +793,107 @@ fn check_step(
             .collect()
     };
     // A step the integration refuses (twice a step near the quarter period of the highest
-    // frequency; half one near the most steps a crossing may take), as `vbi run` treats it.
+    // frequency; half one near the most steps a crossing may take).
     let refused = |e: &BatchError| {
         matches!(
             e,
             BatchError::Integration(IntegrationError::Parameter { field: "dt", .. })
         )
     };
-    let own_step = cs[0].scenario.dt_s.is_some();
-    let (mut crossings, mut steps) = (got.crossings, got.steps);
-    let mut halvings = 0;
-    let mut moved = match at(2.0 * got.dt) {
-        Ok(coarse) => {
-            crossings += coarse.crossings;
-            steps += coarse.steps;
-            changes(got, &coarse)
-        }
-        // Twice the step is refused: compared with half of it instead, which becomes the
-        // result if the two differ (`vbi run` does the same).
-        Err(e) if refused(&e) => {
-            let finer = at(got.dt / 2.0)?;
-            crossings += finer.crossings;
-            steps += finer.steps;
-            let moved = changes(&finer, got);
-            if !own_step && moved.iter().any(|&x| x > STEP_CHECK_TOLERANCE) {
-                *got = finer;
-                halvings += 1;
-            }
-            moved
-        }
-        Err(e) => return Err(e),
-    };
-    while !own_step
-        && halvings < MAX_STEP_HALVINGS
-        && moved.iter().any(|&x| x > STEP_CHECK_TOLERANCE)
-    {
-        let finer = match at(got.dt / 2.0) {
-            Ok(finer) => finer,
-            // No finer step is admitted: the step is kept, and the case flagged.
-            Err(e) if refused(&e) => break,
-            Err(e) => return Err(e),
-        };
-        crossings += finer.crossings;
-        steps += finer.steps;
-        moved = changes(&finer, got);
-        *got = finer;
-        halvings += 1;
+    let fails = |moved: &[f64]| moved.iter().any(|&x| x > STEP_CHECK_TOLERANCE);
+    let own_step = |i: usize| items[i].1[0].scenario.dt_s.is_some();
+    /// One item's check so far: the runs' crossings and steps, the halvings, the last
+    /// changes, and whether a halving was refused.
+    struct Check {
+        crossings: usize,
+        steps: u64,
+        halvings: usize,
+        moved: Vec<f64>,
+        stopped: bool,
     }
-    got.step_change = moved;
-    got.crossings = crossings;
-    got.steps = steps;
-    Ok(())
+    let mut checks: Vec<Option<Check>> = (results.iter())
+        .map(|r| {
+            r.as_ref().ok().map(|g| Check {
+                crossings: g.crossings,
+                steps: g.steps,
+                halvings: 0,
+                moved: Vec::new(),
+                stopped: false,
+            })
+        })
+        .collect();
+    let dt = |results: &[Result<ItemResult, BatchError>], i: usize| {
+        results[i].as_ref().map_or(0.0, |g| g.dt)
+    };
+    // Twice each step; where refused, half of it.
+    let list: Vec<(usize, f64)> = (0..items.len())
+        .filter(|&i| checks[i].is_some())
+        .map(|i| (i, 2.0 * dt(results, i)))
+        .collect();
+    let mut halves = Vec::new();
+    for (&(i, _), r) in list.iter().zip(rerun(&list)) {
+        match r {
+            Ok(coarse) => {
+                let (c, got) = (checks[i].as_mut().expect("checked"), &results[i]);
+                c.crossings += coarse.crossings;
+                c.steps += coarse.steps;
+                c.moved = changes(got.as_ref().expect("checked"), &coarse);
+            }
+            Err(e) if refused(&e) => halves.push((i, dt(results, i) / 2.0)),
+            Err(e) => (results[i], checks[i]) = (Err(e), None),
+        }
+    }
+    for (&(i, _), r) in halves.iter().zip(rerun(&halves)) {
+        match r {
+            Ok(finer) => {
+                let c = checks[i].as_mut().expect("checked");
+                c.crossings += finer.crossings;
+                c.steps += finer.steps;
+                c.moved = changes(&finer, results[i].as_ref().expect("checked"));
+                if !own_step(i) && fails(&c.moved) {
+                    results[i] = Ok(finer);
+                    c.halvings += 1;
+                }
+            }
+            Err(e) => (results[i], checks[i]) = (Err(e), None),
+        }
+    }
+    // Halve the default steps that fail, together, until they pass.
+    loop {
+        let list: Vec<(usize, f64)> = (0..items.len())
+            .filter(|&i| {
+                checks[i].as_ref().is_some_and(|c| {
+                    !own_step(i) && !c.stopped && c.halvings < MAX_STEP_HALVINGS && fails(&c.moved)
+                })
+            })
+            .map(|i| (i, dt(results, i) / 2.0))
+            .collect();
+        if list.is_empty() {
+            break;
+        }
+        for (&(i, _), r) in list.iter().zip(rerun(&list)) {
+            let c = checks[i].as_mut().expect("checked");
+            match r {
+                Ok(finer) => {
+                    c.crossings += finer.crossings;
+                    c.steps += finer.steps;
+                    c.moved = changes(&finer, results[i].as_ref().expect("checked"));
+                    results[i] = Ok(finer);
+                    c.halvings += 1;
+                }
+                // No finer step is admitted: the step is kept, and the case flagged.
+                Err(e) if refused(&e) => c.stopped = true,
+                Err(e) => (results[i], checks[i]) = (Err(e), None),
+            }
+        }
+    }
+    for (r, c) in results.iter_mut().zip(checks) {
+        if let (Ok(got), Some(c)) = (r, c) {
+            got.step_change = c.moved;
+            got.crossings = c.crossings;
+            got.steps = c.steps;
+        }
+    }
 }
 
 /// What one work item gives: its time step, each case's span results and tyre forces (and
@@ -843,7 +902,7 @@ struct ItemResult {
     dt: f64,
     spans: Vec<Vec<crate::crossing::response::SpanResult>>,
     tyres: Vec<Vec<TyreForces>>,
-    /// Each case's step check when the study makes it ([`check_step`]; empty otherwise).
+    /// Each case's step check when the study makes it ([`check_steps`]; empty otherwise).
     step_change: Vec<f64>,
     /// Each case's torsional results where its crossing was its own (empty otherwise).
     torsion: Vec<Vec<SpanTorsion>>,
