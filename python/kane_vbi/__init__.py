@@ -225,6 +225,8 @@ def sweep(study, out, threads=None, keep_going=False):
     are cases whose step check (``"check_step": True``) failed."""
     report = json.loads(_core.run_sweep(os.fspath(out), threads=threads,
                                         keep_going=keep_going, **_source(study, "study")))
+    for w in report["warnings"]:
+        warnings.warn(f"{os.fspath(out)}: {w}", RuntimeWarning, stacklevel=2)
     if report["lifted_cases"]:
         warnings.warn(
             f"{os.fspath(out)}: on {report['lifted_cases']} case(s) a tyre lifted off the road "

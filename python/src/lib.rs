@@ -442,6 +442,7 @@ fn run_sweep(
         "complete": r.complete,
         "lifted_cases": r.lifted_cases,
         "step_failed_cases": r.step_failed_cases,
+        "warnings": r.warnings.iter().map(|w| w.to_string()).collect::<Vec<_>>(),
     })
     .to_string())
 }

@@ -82,6 +82,18 @@ pub fn resolve_with_warnings(
     Ok((d.linear_vehicle_with(&d.defaults(), loads)?, loads, warned))
 }
 
+/// [`warnings`] of the vehicle `spec` (a built-in name or a vehicle file) run with `loads`,
+/// without deriving it: what `vbi run` warns of about the vehicle itself, for a sweep to say
+/// too. Empty for a name this module does not know (a caller's own resolver may know it).
+pub fn load_warnings(spec: &str, loads: StaticLoads) -> Vec<Warning> {
+    if !is_file(spec)
+        && let Some(b) = vehicles::builtin(spec)
+    {
+        return load_sum_warnings(b.name(), b.given_load_sum(), loads);
+    }
+    description(spec).map_or(Vec::new(), |v| warnings(&v, loads))
+}
+
 /// What is suspect about running the checked description `v` with `loads`: given axle loads
 /// whose sum differs from the vehicle's mass by more than [`LOAD_SUM_WARNED`] (the check
 /// refuses more than [`kane_core::validate::LOAD_SUM_REFUSED`]): the static wheel loads then

@@ -1215,3 +1215,38 @@ fn sweep_rows_flag_the_tyres_that_lift_off() {
     }
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// A sweep says what `vbi run` says about a vehicle itself: SA6's Table 1 axle loads, given as
+/// its static loads, carry 1.7 % less than its mass (`vehicle::resolve_with_warnings`, the
+/// warning `vbi run` prints), once for the study whatever the number of its cases; with
+/// loads from static equilibrium, or for SA5, whose loads carry its mass, nothing. Reproduces:
+/// `vbi sweep` and `vbi reproduce` ran SA6 without the warning.
+#[test]
+fn a_sweep_carries_the_vehicles_own_warnings() {
+    use kane_core::StaticLoads;
+    let st = Study {
+        base: Scenario {
+            spans: 1,
+            ..Scenario::default()
+        },
+        vehicle: vec!["sa6".into(), "sa5".into()],
+        speed_kmh: vec![60.0, 80.0],
+        ..Study::default()
+    };
+    let d = dir("vehicle-warnings");
+    let r = sweep(&st, &opts(&d.join("w.csv"), 2), &resolve).unwrap();
+    let (_, _, want) =
+        vbi_solver::vehicle::resolve_with_warnings("sa6", Some(StaticLoads::Given)).unwrap();
+    assert_eq!(want.len(), 1, "{want:?}");
+    assert_eq!(r.warnings, want);
+    let equilibrium = Study {
+        base: Scenario {
+            static_loads: Some(StaticLoads::Equilibrium),
+            ..st.base.clone()
+        },
+        ..st.clone()
+    };
+    let r = sweep(&equilibrium, &opts(&d.join("e.csv"), 2), &resolve).unwrap();
+    assert!(r.warnings.is_empty(), "{:?}", r.warnings);
+    let _ = std::fs::remove_dir_all(&d);
+}

@@ -330,6 +330,9 @@ pub(crate) fn run(args: SweepArgs) -> Result<(), CliError> {
         r.seconds,
         if r.complete { "" } else { "; incomplete" }
     );
+    for w in &r.warnings {
+        note!("warning: {file}: {w}");
+    }
     if r.lifted_cases > 0 {
         note!(
             "warning: {file}: on {} a tyre lifted off the road (column `lift_off` names the \

@@ -78,6 +78,19 @@ pub(crate) fn markdown(r: &Run<'_>) -> String {
         md.push_str(&r.flagged);
         md.push('\n');
     }
+    // What the data sets' sweeps warned of about the vehicles themselves, once each.
+    let mut warned: Vec<String> = (r.runs.iter())
+        .flat_map(|(_, s)| s.warnings.iter().map(|w| w.to_string()))
+        .collect();
+    warned.sort();
+    warned.dedup();
+    if !warned.is_empty() {
+        md.push_str("## Vehicle warnings\n\nWhat `vbi run` warns of about a vehicle itself, for every case of it:\n\n");
+        for w in warned {
+            let _ = writeln!(md, "- {w}");
+        }
+        md.push('\n');
+    }
     for s in &r.sections {
         md.push_str(s);
         md.push('\n');

@@ -275,6 +275,10 @@ pub struct SweepReport {
     /// study's own `dt_s`, or the default halved [`MAX_STEP_HALVINGS`] times): their step is
     /// too coarse for these numbers.
     pub step_failed_cases: usize,
+    /// What `vbi run` warns of about the study's vehicles themselves, once each (given axle
+    /// loads that do not carry the vehicle's mass, [`crate::vehicle::load_warnings`]): every
+    /// case of that vehicle and those loads shares it.
+    pub warnings: Vec<crate::warning::Warning>,
 }
 
 /// The error of a [`VehicleResolver`]: whatever the caller's resolver reports.
@@ -586,6 +590,20 @@ pub fn sweep_with_progress(
     // vehicle (not watched for load sharing) go together, so that their crossings share SIMD
     // lanes (`run_bundle`).
     let bundles = bundle(&work, |s| (key(s), sets.contains_key(&s.vehicle)));
+    // The vehicles' own warnings, in the order of the grid (every case's, resumed or not).
+    let mut warned = HashSet::new();
+    for c in want.values() {
+        let s = &c.scenario;
+        if let Some(loads) = s.static_loads
+            && warned.insert(key(s))
+        {
+            report
+                .warnings
+                .extend(crate::vehicle::load_warnings(&s.vehicle, loads));
+        }
+    }
+    report.warnings.sort_by(|a, b| a.subject.cmp(&b.subject));
+    report.warnings.dedup();
     let todo: usize = work.iter().map(|w| w.1.len()).sum();
     progress.start(todo as u64);
     let pool = {
