@@ -461,7 +461,7 @@ pub fn superpose_many(
 /// crossings for a Fig. 5 group of 71 hogs. So the instants are taken in blocks of
 /// [`FORCE_BLOCK`], each with the range of `w + r` and of `h` over it, which bound its forces
 /// at any scale from below and above; a scale searches the block of the lowest bound, then
-/// only the blocks whose bound is below the least force found (usually a few). The
+/// only the blocks whose bound is below the least force found. The
 /// bounds are widened by 1e-9 of the forces' size, far more than the round-off between the
 /// bound and the force, so no block that holds the least force is passed over. Per tyre,
 /// `(least, largest)` per scale.
@@ -504,6 +504,8 @@ fn force_extremes(
                 a.iter().copied().map(big).fold(0.0, f64::max),
                 u.iter().copied().map(big).fold(0.0, f64::max),
             );
+            // Each block's bound at one scale and sign, reused.
+            let mut bounds = vec![0.0; blocks];
             scales
                 .iter()
                 .map(|&s| {
@@ -525,7 +527,9 @@ fn force_extremes(
                                 .map(|t| sign * f(t, s))
                                 .fold(f64::INFINITY, f64::min)
                         };
-                        let bounds: Vec<f64> = (0..blocks).map(bound).collect();
+                        for (b, x) in bounds.iter_mut().enumerate() {
+                            *x = bound(b);
+                        }
                         let first = (0..blocks)
                             .min_by(|&x, &y| bounds[x].total_cmp(&bounds[y]))
                             .expect("a crossing has instants");
@@ -572,6 +576,15 @@ fn combine(p: &Superposition<'_>, h: &[Histories]) -> GroupResult {
         }
     }
     let n = hw.n;
+    // The scale of the unit hog in case `c`: its hog in mm (the same on every span, checked by
+    // the mode); 0 where the group has no hog component.
+    let scale_of = |c: &Scenario| {
+        if hh.is_some() {
+            hog_heights(c)[0] / UNIT_HOG_M
+        } else {
+            0.0
+        }
+    };
     // Per road of the group (the smooth road, or each seed's), the hog scales of its cases
     // and each tyre's extreme forces at each.
     type Road = (Option<u64>, Vec<f64>, Vec<Vec<(f64, f64)>>);
@@ -584,15 +597,7 @@ fn combine(p: &Superposition<'_>, h: &[Histories]) -> GroupResult {
         (seeds.iter().enumerate())
             .map(|(j, &seed)| {
                 let on = |c: &&Scenario| seed.is_none_or(|s| c.seed == s);
-                let mut scales: Vec<f64> = (p.cases.iter().filter(on))
-                    .map(|c| {
-                        if hh.is_some() {
-                            hog_heights(c)[0] / UNIT_HOG_M
-                        } else {
-                            0.0
-                        }
-                    })
-                    .collect();
+                let mut scales: Vec<f64> = (p.cases.iter().filter(on)).map(scale_of).collect();
                 scales.sort_by(f64::total_cmp);
                 scales.dedup();
                 let r = seed.map(|_| &hr[j]);
@@ -604,9 +609,7 @@ fn combine(p: &Superposition<'_>, h: &[Histories]) -> GroupResult {
     let mut out = Vec::with_capacity(p.cases.len());
     let mut tyres = Vec::with_capacity(p.cases.len());
     for c in p.cases {
-        let h = hog_heights(c);
-        // Scale of the unit hog: the hog in mm (the same on every span, checked by the mode).
-        let scale = h[0] / UNIT_HOG_M;
+        let scale = scale_of(c);
         let r = if c.roughness.is_some() {
             let j = (p.seeds.iter())
                 .position(|&s| s == c.seed)
@@ -642,8 +645,7 @@ fn combine(p: &Superposition<'_>, h: &[Histories]) -> GroupResult {
         let (_, scales, extremes) = (roads.iter())
             .find(|(seed, _, _)| seed.is_none_or(|s| s == c.seed))
             .expect("road collected");
-        let s = if hh.is_some() { scale } else { 0.0 };
-        let k = (scales.iter().position(|&x| x == s)).expect("scale collected");
+        let k = (scales.iter().position(|&x| x == scale)).expect("scale collected");
         let (lo, hi): (Vec<f64>, Vec<f64>) = extremes.iter().map(|e| e[k]).unzip();
         tyres.push(tyre_forces(sys_w, &lo, &hi, None));
     }

@@ -196,6 +196,11 @@ impl CliError {
     }
 }
 
+/// `n thing` or `n things`, for messages.
+pub(crate) fn count(n: usize, thing: &str) -> String {
+    format!("{n} {thing}{}", if n == 1 { "" } else { "s" })
+}
+
 /// The description of a vehicle given on the command line (file or built-in name).
 pub(crate) fn load_vehicle(spec: &str) -> Result<kane_core::Vehicle, CliError> {
     Ok(vbi_solver::vehicle::description(spec)?)

@@ -17,8 +17,8 @@ use std::path::{Path, PathBuf};
 
 use clap::Args;
 
-use super::CliError;
 use super::args::whole_in;
+use super::{CliError, count};
 use vbi_solver::study::{FileDigests, Study, case_identity, groups};
 
 /// The end of `vbi slurm --help`.
@@ -450,11 +450,6 @@ impl SlurmArgs {
             groups,
         })
     }
-}
-
-/// `n thing` or `n things`.
-fn count(n: usize, thing: &str) -> String {
-    format!("{n} {thing}{}", if n == 1 { "" } else { "s" })
 }
 
 /// `vbi slurm`: the script on stdout, what it will run on stderr.

@@ -339,11 +339,7 @@ pub(crate) fn run(args: SweepArgs) -> Result<(), CliError> {
              tyres, `min_tyre_force_ratio` how far the force fell): the linear model held it \
              glued, so the DAFs of {} are not those of a real vehicle (`contact: Separating` \
              lets tyres leave the road)",
-            if r.lifted_cases == 1 {
-                "1 case".to_string()
-            } else {
-                format!("{} cases", r.lifted_cases)
-            },
+            super::count(r.lifted_cases, "case"),
             if r.lifted_cases == 1 {
                 "that case"
             } else {
@@ -356,11 +352,7 @@ pub(crate) fn run(args: SweepArgs) -> Result<(), CliError> {
             "warning: {file}: on {} the step check moved a span's DAF by more than {} \
              (column `step_daf_change`) at the step kept (the study's own `dt_s`, or the \
              default halved {} times): the step is too coarse for them; set a smaller `dt_s`",
-            if r.step_failed_cases == 1 {
-                "1 case".to_string()
-            } else {
-                format!("{} cases", r.step_failed_cases)
-            },
+            super::count(r.step_failed_cases, "case"),
             vbi_solver::crossing::scenario::STEP_CHECK_TOLERANCE,
             vbi_solver::crossing::scenario::MAX_STEP_HALVINGS
         );

@@ -796,9 +796,10 @@ fn a_sweep_whose_tyres_lift_off_flags_those_cases() {
         2,
         "without the tyre-force and step-check columns",
     );
-    // `--check-step` fills the step-check column: the smooth road's steps pass, while the
-    // glued tyres pulling on the Class D road make a DAF that moves with the step, and the
-    // warning counts those cases.
+    // `--check-step` checks every case's step as `vbi run` does: the smooth road's default
+    // steps pass, the Class D road's fail and are halved until two steps agree, so that every
+    // row passes, no warning is due, and the rough rows ran at a smaller step than without
+    // the check (the smooth ones at the same).
     let checked = [
         &args[..args.len() - 1],
         &["c.csv".to_string(), "--check-step".into()],
@@ -806,27 +807,25 @@ fn a_sweep_whose_tyres_lift_off_flags_those_cases() {
     .concat();
     let o = run(&checked, d.path());
     ok(&o);
-    let text = read(&d.join("c.csv"));
-    let step = col("step_daf_change");
-    let mut failed = std::collections::BTreeSet::new();
-    for l in text.lines().skip(1) {
-        let f: Vec<&str> = l.split(',').collect();
-        let x: f64 = f[step].parse().unwrap();
-        assert!(x >= 0.0, "{l}");
-        if f[rough] == "none" {
-            assert!(x < 0.005, "{l}");
-        } else if x > 0.005 {
-            failed.insert(f[col("case_id")]);
-        }
-    }
-    let said = format!("on {} cases the step check moved", failed.len());
-    assert_eq!(
-        failed.is_empty(),
-        !stderr(&o).contains("the step check moved")
-    );
     assert!(
-        failed.is_empty() || stderr(&o).contains(&said),
+        !stderr(&o).contains("the step check moved"),
         "{}",
         stderr(&o)
     );
+    let text = read(&d.join("c.csv"));
+    let (step, dt) = (col("step_daf_change"), col("dt_s"));
+    let mut halved = 0;
+    for (l, plain) in text.lines().skip(1).zip(&t[1..]) {
+        let f: Vec<&str> = l.split(',').collect();
+        let x: f64 = f[step].parse().unwrap();
+        assert!((0.0..=0.005).contains(&x), "{l}");
+        let (ours, theirs): (f64, f64) = (f[dt].parse().unwrap(), plain[dt].parse().unwrap());
+        if f[rough] == "none" {
+            assert_eq!(ours, theirs, "{l}");
+        } else {
+            assert!(ours <= theirs, "{l}");
+            halved += usize::from(ours < theirs);
+        }
+    }
+    assert!(halved > 0, "no rough case needed a finer step");
 }

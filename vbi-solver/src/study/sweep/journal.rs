@@ -261,10 +261,15 @@ fn check(f: &[&str], case: &Case, sharing: bool, step: bool) -> Result<usize, St
         {
             return Err("a tyre-force column".into());
         }
-        let checked = f[STEP]
-            .parse::<f64>()
-            .is_ok_and(|x| x.is_finite() && x >= 0.0);
-        if checked != step || (!step && !f[STEP].is_empty()) {
+        // A change where the study checks the step, nothing where it does not.
+        let step_ok = if step {
+            f[STEP]
+                .parse::<f64>()
+                .is_ok_and(|x| x.is_finite() && x >= 0.0)
+        } else {
+            f[STEP].is_empty()
+        };
+        if !step_ok {
             return Err("the step-check column".into());
         }
     } else if !(f[RESULTS].iter().chain(&f[CONTACT]))

@@ -55,7 +55,7 @@ use journal::{Journal, resume};
 pub use merge::{MergeReport, merge, merge_with};
 pub use summary::{quantile, summary, summary_path};
 use table::sorted;
-pub use table::{HEADER, StudyMark, SweepTable, failed_rows, rows};
+pub use table::{CaseOutcome, HEADER, StudyMark, SweepTable, failed_rows, rows};
 
 /// Most worker threads a sweep starts: beyond the cores of any one machine, each thread only
 /// adds its stack and a share of the memory of the crossings in flight.
@@ -647,13 +647,14 @@ pub fn sweep_with_progress(
                         let msg = result.map(|r| {
                             let mut text = String::new();
                             for (i, (c, sp)) in cs.iter().zip(&r.spans).enumerate() {
-                                let sharing = r.sharing.get(i).map(Vec::as_slice);
-                                let torsion = r.torsion.get(i).map_or(&[][..], Vec::as_slice);
-                                let tyres = &r.tyres[i];
-                                let step = r.step_change.get(i).copied();
-                                text.push_str(&rows(
-                                    c, mark, r.dt, sp, torsion, sharing, tyres, step,
-                                ));
+                                let got = CaseOutcome {
+                                    spans: sp,
+                                    torsion: r.torsion.get(i).map_or(&[][..], Vec::as_slice),
+                                    sharing: r.sharing.get(i).map(Vec::as_slice),
+                                    tyres: &r.tyres[i],
+                                    step_change: r.step_change.get(i).copied(),
+                                };
+                                text.push_str(&rows(c, mark, r.dt, &got));
                             }
                             (text, r.crossings, r.steps)
                         });
@@ -727,12 +728,7 @@ pub fn sweep_with_progress(
     journal.sync()?;
     report.complete = report.resumed + report.computed == ncases;
     let text = journal.text()?;
-    report.lifted_cases = flagged_cases(&text, |f| !f[table::CONTACT.start + 1].is_empty());
-    report.step_failed_cases = flagged_cases(&text, |f| {
-        f[table::STEP]
-            .parse::<f64>()
-            .is_ok_and(|x| x > STEP_CHECK_TOLERANCE)
-    });
+    (report.lifted_cases, report.step_failed_cases) = flagged_cases(&text);
     if report.resumed + report.computed + report.failed == ncases {
         journal.replace(&sorted(&text))?;
         if report.complete && study.realizations > 1 {
@@ -744,16 +740,27 @@ pub fn sweep_with_progress(
     Ok(report)
 }
 
-/// The number of cases of sweep text `text` with a row that `flagged` holds for (given the
-/// row's fields).
-fn flagged_cases(text: &str, flagged: impl Fn(&[&str]) -> bool) -> usize {
-    (text.lines().skip(1))
-        .filter_map(|l| {
-            let f: Vec<&str> = l.split(',').collect();
-            (f.len() == table::COLUMNS && flagged(&f)).then(|| f[table::CASE_ID])
-        })
-        .collect::<HashSet<_>>()
-        .len()
+/// The cases of sweep text `text` whose rows flag them, in one pass: those on which a tyre
+/// lifted off (`lift_off` names a tyre), and those whose step check failed
+/// (`step_daf_change` beyond [`STEP_CHECK_TOLERANCE`]).
+fn flagged_cases(text: &str) -> (usize, usize) {
+    let (mut lifted, mut coarse) = (HashSet::new(), HashSet::new());
+    for l in text.lines().skip(1) {
+        let f: Vec<&str> = l.split(',').collect();
+        if f.len() != table::COLUMNS {
+            continue;
+        }
+        if !f[table::CONTACT.start + 1].is_empty() {
+            lifted.insert(f[table::CASE_ID]);
+        }
+        if f[table::STEP]
+            .parse::<f64>()
+            .is_ok_and(|x| x > STEP_CHECK_TOLERANCE)
+        {
+            coarse.insert(f[table::CASE_ID]);
+        }
+    }
+    (lifted.len(), coarse.len())
 }
 
 /// The step check of a bundle's work items `items`, which gave `results`, made as `vbi run`

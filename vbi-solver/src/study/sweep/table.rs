@@ -293,24 +293,16 @@ pub(super) fn contact_columns(tyres: &[TyreForces]) -> [String; 2] {
 /// [`has_deck_results`]; `torsion` per span), the load sharing of its vehicle's groups
 /// when measured, its tyre forces (whether a tyre lifted off: `min_tyre_force_ratio`,
 /// `lift_off`) and its step check when made (`step_daf_change`).
-#[allow(clippy::too_many_arguments)]
-pub fn rows(
-    case: &Case,
-    study: &StudyMark,
-    dt: f64,
-    spans: &[SpanResult],
-    torsion: &[SpanTorsion],
-    sharing: Option<&[GroupSharing]>,
-    tyres: &[TyreForces],
-    step_change: Option<f64>,
-) -> String {
+pub fn rows(case: &Case, study: &StudyMark, dt: f64, got: &CaseOutcome<'_>) -> String {
     let mut out = String::new();
-    let sharing = sharing_columns(sharing).join(",");
-    let contact = contact_columns(tyres).join(",");
-    let step = step_change.map_or(String::new(), |x| x.to_string());
+    let sharing = sharing_columns(got.sharing).join(",");
+    let contact = contact_columns(got.tyres).join(",");
+    let step = got.step_change.map_or(String::new(), |x| x.to_string());
     let deck = has_deck_results(&case.scenario);
-    for r in spans {
-        let t = torsion.iter().find(|t| t.index == r.index).filter(|_| deck);
+    for r in got.spans {
+        let t = (got.torsion.iter())
+            .find(|t| t.index == r.index)
+            .filter(|_| deck);
         let _ = writeln!(
             out,
             "{},{},{},{},{},{},{},{},,{},{},{},{},{},{sharing},{contact},{step}",
@@ -330,6 +322,22 @@ pub fn rows(
         );
     }
     out
+}
+
+/// What a case's crossing gave, for its [`rows`].
+#[derive(Clone, Copy, Debug)]
+pub struct CaseOutcome<'a> {
+    /// Its spans' results.
+    pub spans: &'a [SpanResult],
+    /// Its spans' torsional results (written where the case [`has_deck_results`]).
+    pub torsion: &'a [SpanTorsion],
+    /// The load sharing of its vehicle's groups, when measured.
+    pub sharing: Option<&'a [GroupSharing]>,
+    /// Its tyres' least and largest forces.
+    pub tyres: &'a [TyreForces],
+    /// Its step check, when made: the largest change of a span's DAF between its step and
+    /// twice it.
+    pub step_change: Option<f64>,
 }
 
 /// The rows of a case that failed: one per span, results empty, the reason in `error`.

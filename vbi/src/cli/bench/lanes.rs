@@ -45,29 +45,29 @@ fn rows() -> Vec<Row> {
         axis,
         scenarios,
     };
-    let mut out = vec![
-        row(
-            "Table 3: B-double, 15 x 28 m, 20-140 km/h by 8, smooth".into(),
+    let mut out = Vec::new();
+    for (name, rough) in [
+        (
+            "Table 3: B-double, 15 x 28 m, 20-140 km/h by 8, smooth",
+            false,
+        ),
+        ("Table 3: the same on a Class B road", true),
+    ] {
+        out.push(row(
+            name.into(),
             "grid",
             speeds(20.0, 140.0, 8.0)
-                .map(|v| scenario("b-double", 15, v, 10, false))
+                .map(|v| scenario("b-double", 15, v, 10, rough))
                 .collect(),
-        ),
-        row(
-            "Table 3: the same on a Class B road".into(),
-            "grid",
-            speeds(20.0, 140.0, 8.0)
-                .map(|v| scenario("b-double", 15, v, 10, true))
-                .collect(),
-        ),
-        row(
-            "Fig. 5 speeds: B-double, 1 x 28 m, 20-140 km/h by 4".into(),
-            "grid",
-            speeds(20.0, 140.0, 4.0)
-                .map(|v| scenario("b-double", 1, v, 10, false))
-                .collect(),
-        ),
-    ];
+        ));
+    }
+    out.push(row(
+        "Fig. 5 speeds: B-double, 1 x 28 m, 20-140 km/h by 4".into(),
+        "grid",
+        speeds(20.0, 140.0, 4.0)
+            .map(|v| scenario("b-double", 1, v, 10, false))
+            .collect(),
+    ));
     for modes in [5, 10, 20] {
         out.push(row(
             format!("B-double, 3 x 28 m, 8 speeds 88-116 km/h, {modes} modes"),
