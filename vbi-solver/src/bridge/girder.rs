@@ -485,6 +485,16 @@ impl GirderStatics {
 }
 
 impl SectionLines {
+    /// The moment line without its `max(x - a, 0)` term at the nodes: values and slopes.
+    pub(crate) fn moment_nodes(&self) -> (&[f64], &[f64]) {
+        (&self.moment.0, &self.moment.1)
+    }
+
+    /// The deflection line at the nodes: values and slopes.
+    pub(crate) fn deflection_nodes(&self) -> (&[f64], &[f64]) {
+        (&self.deflection.0, &self.deflection.1)
+    }
+
     /// Sagging moment at the section per unit downward load at `a` (zero off the girder).
     pub fn moment(&self, a: f64) -> f64 {
         if !(0.0..=*self.nodes.last().unwrap()).contains(&a) {

@@ -1,6 +1,7 @@
 //! Vehicles crossing one viaduct: the scenario that describes it, the traffic, the coupled
 //! system, its time integration and the responses (DAF per span, VAF).
 
+pub(crate) mod block_probes;
 pub mod coupling;
 pub mod history;
 pub mod inertia;

@@ -22,6 +22,7 @@ use crate::bridge::block::BlockShape;
 use crate::bridge::girder::SectionLines;
 use crate::bridge::span::{deflection_influence, moment_influence};
 use crate::bridge::viaduct::Statics;
+use crate::crossing::block_probes::{BlockProbes, Recovery, SpanProbe};
 use crate::crossing::coupling::CoupledSystem;
 pub use crate::crossing::history::{History, Midspan};
 use crate::crossing::history::{Layout, Observer, PROGRESS_EVERY, Sample, Unobserved};
@@ -90,6 +91,10 @@ pub struct MidspanProbes {
     probes: Vec<Probe>,
     method: StaticMethod,
     offs: Vec<usize>,
+    /// The blocks over several spans, whose midspans are recovered together.
+    groups: Vec<BlockProbes>,
+    /// Per span, whether one of `groups` recovers it.
+    grouped: Vec<bool>,
 }
 
 /// The node of `nodes` at `x` (a midspan of a girder mesh, which has one there).
@@ -154,11 +159,82 @@ impl MidspanProbes {
                     }
                 }
             })
+            .collect::<Vec<Probe>>();
+        let offs: Vec<usize> = (0..via.blocks.len()).map(|k| sys.block_offset(k)).collect();
+        let mut grouped = vec![false; probes.len()];
+        let groups = (0..via.blocks.len())
+            .filter(|&b| via.blocks[b].spans.len() > 1)
+            .map(|b| {
+                let spans: Vec<(usize, SpanProbe<'_>)> = via.blocks[b]
+                    .spans
+                    .clone()
+                    .map(|k| {
+                        grouped[k] = true;
+                        let p = &probes[k];
+                        let probe = match (&p.lines, method) {
+                            (Lines::Girder(g), StaticMethod::Exact) => SpanProbe {
+                                phi: &p.phi,
+                                moment: &p.corr,
+                                lines: Some(&**g),
+                            },
+                            _ => SpanProbe {
+                                phi: &p.phi,
+                                moment: &p.mfac,
+                                lines: None,
+                            },
+                        };
+                        (k, probe)
+                    })
+                    .collect();
+                let first = &probes[spans[0].0];
+                let recovery = match spans[0].1.lines {
+                    Some(_) => Recovery::ModeAcceleration,
+                    None => Recovery::ModeDisplacement,
+                };
+                let at = (b, first.block_start, offs[b]);
+                BlockProbes::new(at, &spans, (&first.twozw, &first.inv_w2), recovery)
+            })
             .collect();
         MidspanProbes {
             probes,
             method,
-            offs: (0..via.blocks.len()).map(|k| sys.block_offset(k)).collect(),
+            offs,
+            groups,
+            grouped,
+        }
+    }
+
+    /// Midspan response of every span in `state` into `out` (one per span): what
+    /// [`MidspanProbes::eval`] gives for an active span, zero for an inactive one. The spans
+    /// of a block over several are recovered together (`block_probes`), the others one by one.
+    pub fn eval_all(&self, state: &State<'_>, out: &mut [Midspan]) {
+        self.eval_groups(state, out);
+        for (k, o) in out.iter_mut().enumerate() {
+            *o = match state.span_active[k] {
+                true => self.response(k, state, o),
+                false => Midspan::default(),
+            };
+        }
+    }
+
+    /// The spans of the blocks over several, recovered together into `out` (one per span);
+    /// the other spans' entries are left as they are. With [`MidspanProbes::response`], for a
+    /// caller that visits the spans itself.
+    pub fn eval_groups(&self, state: &State<'_>, out: &mut [Midspan]) {
+        for g in &self.groups {
+            if g.spans().iter().any(|&k| state.span_active[k]) {
+                g.eval(state, out);
+            }
+        }
+    }
+
+    /// Active span `k`'s response in `state`, given `grouped`, what
+    /// [`MidspanProbes::eval_groups`] recovered for it at this instant.
+    #[inline]
+    pub fn response(&self, k: usize, state: &State<'_>, grouped: &Midspan) -> Midspan {
+        match self.grouped[k] {
+            true => *grouped,
+            false => self.eval(k, state),
         }
     }
 
@@ -942,6 +1018,8 @@ struct Recorder<'a> {
     /// Whether every instant goes to an observer that records (histories: no retirement).
     records: bool,
     mid: Vec<Midspan>,
+    /// The grouped spans' responses at the instant being recorded (`eval_groups`).
+    now: Vec<Midspan>,
     /// An inactive span (not reached, or retired) records zeros; without histories one record
     /// of them is enough, so such a span costs nothing after its first.
     zeros_recorded: Vec<bool>,
@@ -974,6 +1052,7 @@ impl<'a> Recorder<'a> {
             pk,
             records,
             mid: vec![Midspan::default(); if records { ns } else { 0 }],
+            now: vec![Midspan::default(); ns],
             zeros_recorded: vec![false; ns],
             lone,
             retired: vec![false; ns],
@@ -983,11 +1062,12 @@ impl<'a> Recorder<'a> {
     /// Record the instant `st`: the midspan peaks of every span, the tyre force extremes, and
     /// the sample for `obs` when it records.
     fn record(&mut self, st: &State<'_>, obs: &mut dyn Observer) -> Result<(), CrossError> {
+        self.probes.eval_groups(st, &mut self.now);
         let (twist, pk) = (&self.twist, &mut self.pk);
         let (max_m, max_y, max_a) = (&mut pk.moment, &mut pk.deflection, &mut pk.acceleration);
         for k in 0..max_m.len() {
             let r = if st.span_active[k] {
-                let r = self.probes.eval(k, st);
+                let r = self.probes.response(k, st, &self.now[k]);
                 if let (Some(tp), Some(tk)) = (twist, &mut pk.torsion) {
                     tp.record(k, st, r.moment, tk);
                 }

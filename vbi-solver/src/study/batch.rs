@@ -250,6 +250,8 @@ struct Histories {
     y: Vec<f64>,
     a: Vec<f64>,
     f: Vec<f64>,
+    /// Every span's response at the instant being put.
+    now: Vec<Midspan>,
 }
 
 impl Histories {
@@ -261,18 +263,15 @@ impl Histories {
             y: vec![0.0; ns * n],
             a: vec![0.0; ns * n],
             f: vec![0.0; nt * n],
+            now: vec![Midspan::default(); ns],
         }
     }
 
     /// Record the instant `st` (at its step) from the midspans `probes`.
     fn put(&mut self, probes: &MidspanProbes, st: &State<'_>) {
         let (n, step) = (self.n, st.step);
-        for k in 0..self.m.len() / n {
-            let r = if st.span_active[k] {
-                probes.eval(k, st)
-            } else {
-                Midspan::default()
-            };
+        probes.eval_all(st, &mut self.now);
+        for (k, r) in self.now.iter().enumerate() {
             self.m[k * n + step] = r.moment;
             self.y[k * n + step] = r.deflection;
             self.a[k * n + step] = r.acceleration;

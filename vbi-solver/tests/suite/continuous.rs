@@ -293,3 +293,72 @@ fn span_properties_give_each_span_its_own_deck() {
     assert!(!Scenario::default().to_ron().contains("bridge"));
     assert_eq!(Scenario::from_ron(&r.to_ron()).unwrap(), r);
 }
+
+#[test]
+fn block_probes_equal_the_one_span_recovery() {
+    // The midspans of a block over several spans are recovered together, across the lanes of
+    // a chunk (`MidspanProbes::eval_all`); each span's sums keep the order of the one-span
+    // recovery (`MidspanProbes::eval`), so every instant must agree to the bit (`to_bits`:
+    // even the sign of a zero). Three and six spans of unequal decks (a chunk and a half),
+    // both recoveries, on a Class C road with tyres entering and leaving the girder, and a
+    // modal file's deck (its lines are the modal series).
+    use vbi_solver::bridge::modal_file::export;
+    use vbi_solver::bridge::profile::IsoClass;
+    use vbi_solver::crossing::history::Midspan;
+    use vbi_solver::crossing::integrate::{FastStepper, Newmark, Stepper};
+    use vbi_solver::crossing::response::{MidspanProbes, StaticMethod};
+    let deck = |k: usize| (19929.0 + 1000.0 * k as f64, 6.6e10 + 1e9 * k as f64, 0.005);
+    let girder = |spans: usize, method| Scenario {
+        spans,
+        span_length_m: 24.0,
+        modes: 3,
+        speed_kmh: 90.0,
+        bridge: BridgeModel::Continuous,
+        span_properties: Some((0..spans).map(deck).collect()),
+        roughness: Some(IsoClass::C),
+        approach_m: 5.0,
+        departure_m: 5.0,
+        static_method: method,
+        ..Default::default()
+    };
+    let dir = std::env::temp_dir().join(format!("vbi-block-probes-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("modes.csv");
+    let three = girder(3, StaticMethod::Exact);
+    std::fs::write(&file, export(&three.viaduct().unwrap()).unwrap()).unwrap();
+    let modal = Scenario {
+        bridge: BridgeModel::Modal { file: file.clone() },
+        ..three.clone()
+    };
+    let bits = |m: &Midspan| [m.moment, m.deflection, m.acceleration].map(f64::to_bits);
+    for s in [
+        three,
+        girder(3, StaticMethod::Modal),
+        girder(6, StaticMethod::Exact),
+        girder(6, StaticMethod::Modal),
+        modal,
+    ] {
+        let sys = s.system().unwrap();
+        let probes = MidspanProbes::new(&sys, s.static_method);
+        let mut st = FastStepper::new(&sys, Newmark::default(), 2e-3).unwrap();
+        let mut all = vec![Midspan::default(); s.spans];
+        let (mut loaded, mut steps) = (0, 0);
+        while st.state().time < sys.duration() {
+            st.step().unwrap();
+            let state = st.state();
+            probes.eval_all(&state, &mut all);
+            for (k, got) in all.iter().enumerate() {
+                let want = match state.span_active[k] {
+                    true => probes.eval(k, &state),
+                    false => Midspan::default(),
+                };
+                assert_eq!(bits(got), bits(&want), "span {k} at step {}", state.step);
+            }
+            loaded += usize::from(state.tyre_block.contains(&0));
+            steps += 1;
+        }
+        // The comparison covered the crossing, with tyres on the girder.
+        assert!(loaded > steps / 2, "{loaded} of {steps}");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -742,7 +742,7 @@ fn envelope(
 }
 
 /// Whether the step can run its AVX2 build.
-fn cpu_has_avx2() -> bool {
+pub(crate) fn cpu_has_avx2() -> bool {
     #[cfg(target_arch = "x86_64")]
     {
         std::arch::is_x86_feature_detected!("avx2")

@@ -39,6 +39,7 @@ mod fast;
 mod lanes;
 
 pub use dense::DenseStepper;
+pub(crate) use fast::cpu_has_avx2;
 pub use fast::{FastStepper, LOCKSTEP_MAX_TYRES, LOCKSTEP_WIDTH, Lockstep};
 
 use kane_core::digits::Sig;
