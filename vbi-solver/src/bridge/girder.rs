@@ -17,7 +17,7 @@
 //! by statics. The deflection at a node under a load anywhere is, by Maxwell's reciprocity,
 //! the deflected shape under a unit load at that node, again exact between nodes.
 
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 
 use faer::linalg::solvers::Solve;
 use faer::{Mat, Side};
@@ -365,6 +365,7 @@ impl Girder {
                 free: self.free.clone(),
                 nodes: self.nodes.clone(),
             }),
+            sections: (0..self.nodes.len()).map(|_| OnceLock::new()).collect(),
         })
     }
 
@@ -410,6 +411,10 @@ pub struct GirderStatics {
     /// values and slopes at the nodes.
     pub reactions: Vec<(Vec<f64>, Vec<f64>)>,
     flexibility: Arc<GirderFlex>,
+    /// The sections' lines as they are first asked for, per node: a crossing asks for every
+    /// midspan's twice (recovery and static peaks), and every crossing of a kept model for
+    /// the same again. Computed deterministically, so a kept section is the fresh one.
+    sections: Arc<[OnceLock<Arc<SectionLines>>]>,
 }
 
 /// The influence lines of one section of a girder: moment and downward deflection at `x` per
@@ -433,7 +438,14 @@ pub struct SectionLines {
 impl GirderStatics {
     /// The influence lines of the section at node `node` (deflections need a node: the
     /// deflected shape under a load there has its kink there).
-    pub fn section(&self, node: usize) -> SectionLines {
+    pub fn section(&self, node: usize) -> Arc<SectionLines> {
+        self.sections[node]
+            .get_or_init(|| Arc::new(self.new_section(node)))
+            .clone()
+    }
+
+    /// [`GirderStatics::section`], computed.
+    fn new_section(&self, node: usize) -> SectionLines {
         let x = self.nodes[node];
         let nn = self.nodes.len();
         let (mut mv, mut ms) = (vec![0.0; nn], vec![0.0; nn]);
@@ -582,5 +594,19 @@ mod tests {
                 "a {a}"
             );
         }
+    }
+
+    #[test]
+    fn a_section_is_kept_and_is_the_one_computed_afresh() {
+        // A section asked for again is the kept one (the same allocation), in a clone of the
+        // statics too, and equal to the section of statics computed afresh (the computation
+        // is deterministic).
+        let g = Girder::new(&[span(28.0), span(35.0), span(28.0)], 8);
+        let st = g.statics().unwrap();
+        let first = st.section(12);
+        assert!(Arc::ptr_eq(&first, &st.section(12)));
+        assert!(Arc::ptr_eq(&first, &st.clone().section(12)));
+        assert!(!Arc::ptr_eq(&first, &st.section(11)));
+        assert_eq!(*first, *g.statics().unwrap().section(12));
     }
 }

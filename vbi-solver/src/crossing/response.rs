@@ -66,7 +66,7 @@ enum Lines {
     /// Midspan of a simple span starting at global `start`, length `l`: closed forms.
     SimpleMidspan { l: f64, start: f64, inv_48ei: f64 },
     /// A section of a continuous girder (block-local positions).
-    Girder(Box<SectionLines>),
+    Girder(std::sync::Arc<SectionLines>),
     /// None but the modal series: the probe recovers by mode displacement.
     ModalSeries,
 }
@@ -141,9 +141,7 @@ impl MidspanProbes {
                         let mfac = blk.moment_factors(x);
                         let corr = mfac.iter().zip(&inv_w2).map(|(m, i)| -m * i).collect();
                         let lines = match statics {
-                            Statics::Girder(g) => {
-                                Lines::Girder(Box::new(g.section(node_at(&g.nodes, x))))
-                            }
+                            Statics::Girder(g) => Lines::Girder(g.section(node_at(&g.nodes, x))),
                             _ => Lines::ModalSeries,
                         };
                         Probe {
@@ -374,7 +372,7 @@ pub fn static_peaks(sys: &CoupledSystem, k: usize, method: StaticMethod) -> (f64
             )
         }
         (BlockShape::Sampled(_), StaticMethod::Exact, Statics::Girder(g)) => {
-            let lines = std::sync::Arc::new(g.section(node_at(&g.nodes, x)));
+            let lines = g.section(node_at(&g.nodes, x));
             let l2 = lines.clone();
             (
                 Box::new(move |a, _| lines.moment(a)),

@@ -118,7 +118,7 @@ enum Lines {
     /// A simple span of length `l` and rigidity `ei`, the section at `x` on it.
     Simple { l: f64, x: f64, ei: f64 },
     /// A continuous girder's section.
-    Girder(Box<SectionLines>),
+    Girder(std::sync::Arc<SectionLines>),
     /// Only the modal series (mode displacement).
     Modal,
 }
@@ -192,7 +192,7 @@ impl Probe {
                 ei: s.span.flexural_rigidity,
             },
             (_, BlockShape::Sampled(_), Statics::Girder(g)) => {
-                Lines::Girder(Box::new(g.section(nearest_node(&g.nodes, xl))))
+                Lines::Girder(g.section(nearest_node(&g.nodes, xl)))
             }
             _ => Lines::Modal,
         };
