@@ -15,6 +15,8 @@
 // Numeric kernels index parallel arrays with one loop variable.
 #![allow(clippy::needless_range_loop)]
 
+use std::sync::Arc;
+
 use kane_core::parse::ParseChoiceError;
 use serde::{Deserialize, Serialize};
 
@@ -66,7 +68,7 @@ enum Lines {
     /// Midspan of a simple span starting at global `start`, length `l`: closed forms.
     SimpleMidspan { l: f64, start: f64, inv_48ei: f64 },
     /// A section of a continuous girder (block-local positions).
-    Girder(std::sync::Arc<SectionLines>),
+    Girder(Arc<SectionLines>),
     /// None but the modal series: the probe recovers by mode displacement.
     ModalSeries,
 }
@@ -105,6 +107,52 @@ fn node_at(nodes: &[f64], x: f64) -> usize {
     } else {
         k.min(nodes.len() - 1)
     }
+}
+
+/// The blocks of `sys` over several spans, each with its spans' `probes` laid out to be
+/// recovered together, and per span whether one of them recovers it.
+fn block_groups(
+    sys: &CoupledSystem,
+    probes: &[Probe],
+    offs: &[usize],
+    method: StaticMethod,
+) -> (Vec<BlockProbes>, Vec<bool>) {
+    let via = &sys.viaduct;
+    let mut grouped = vec![false; probes.len()];
+    let groups = (0..via.blocks.len())
+        .filter(|&b| via.blocks[b].spans.len() > 1)
+        .map(|b| {
+            let spans: Vec<(usize, SpanProbe<'_>)> = via.blocks[b]
+                .spans
+                .clone()
+                .map(|k| {
+                    grouped[k] = true;
+                    let p = &probes[k];
+                    let probe = match (&p.lines, method) {
+                        (Lines::Girder(g), StaticMethod::Exact) => SpanProbe {
+                            phi: &p.phi,
+                            moment: &p.corr,
+                            lines: Some(&**g),
+                        },
+                        _ => SpanProbe {
+                            phi: &p.phi,
+                            moment: &p.mfac,
+                            lines: None,
+                        },
+                    };
+                    (k, probe)
+                })
+                .collect();
+            let first = &probes[spans[0].0];
+            let recovery = match spans[0].1.lines {
+                Some(_) => Recovery::ModeAcceleration,
+                None => Recovery::ModeDisplacement,
+            };
+            let at = (b, first.block_start, offs[b]);
+            BlockProbes::new(at, &spans, (&first.twozw, &first.inv_w2), recovery)
+        })
+        .collect();
+    (groups, grouped)
 }
 
 impl MidspanProbes {
@@ -159,40 +207,7 @@ impl MidspanProbes {
             })
             .collect::<Vec<Probe>>();
         let offs: Vec<usize> = (0..via.blocks.len()).map(|k| sys.block_offset(k)).collect();
-        let mut grouped = vec![false; probes.len()];
-        let groups = (0..via.blocks.len())
-            .filter(|&b| via.blocks[b].spans.len() > 1)
-            .map(|b| {
-                let spans: Vec<(usize, SpanProbe<'_>)> = via.blocks[b]
-                    .spans
-                    .clone()
-                    .map(|k| {
-                        grouped[k] = true;
-                        let p = &probes[k];
-                        let probe = match (&p.lines, method) {
-                            (Lines::Girder(g), StaticMethod::Exact) => SpanProbe {
-                                phi: &p.phi,
-                                moment: &p.corr,
-                                lines: Some(&**g),
-                            },
-                            _ => SpanProbe {
-                                phi: &p.phi,
-                                moment: &p.mfac,
-                                lines: None,
-                            },
-                        };
-                        (k, probe)
-                    })
-                    .collect();
-                let first = &probes[spans[0].0];
-                let recovery = match spans[0].1.lines {
-                    Some(_) => Recovery::ModeAcceleration,
-                    None => Recovery::ModeDisplacement,
-                };
-                let at = (b, first.block_start, offs[b]);
-                BlockProbes::new(at, &spans, (&first.twozw, &first.inv_w2), recovery)
-            })
-            .collect();
+        let (groups, grouped) = block_groups(sys, &probes, &offs, method);
         MidspanProbes {
             probes,
             method,
