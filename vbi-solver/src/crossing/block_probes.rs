@@ -25,7 +25,7 @@ const LANES: usize = 4;
 /// Chunks whose sums stay in registers through one pass over the modes (three sums a chunk).
 const MAX_CHUNKS: usize = 4;
 
-/// How the spans of a block are recovered (the one-span recovery's three loops).
+/// How the spans of a block are recovered (as the one-span recovery chooses).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) enum Recovery {
     /// Mode displacement: `acc += phi a`, `mo += m eta`, `de += phi eta`.
@@ -193,54 +193,35 @@ impl BlockProbes {
         let mut acc = [[0.0; LANES]; C];
         let mut mo = [[0.0; LANES]; C];
         let mut de = [[0.0; LANES]; C];
-        match self.recovery {
-            Recovery::ModeDisplacement => {
-                for j in 0..m {
-                    let (e, a) = (eta[j], eta_dd[j]);
-                    let (phi, mf) = (
-                        self.chunks::<C>(&self.phi, j, lo),
-                        self.chunks::<C>(&self.moment, j, lo),
-                    );
-                    for c in 0..C {
-                        for l in 0..LANES {
-                            acc[c][l] += phi[c][l] * a;
-                        }
-                        for l in 0..LANES {
-                            mo[c][l] += mf[c][l] * e;
-                        }
-                        for l in 0..LANES {
-                            de[c][l] += phi[c][l] * e;
-                        }
-                    }
+        // Per mode, what its moment factor and its shape multiply: mode displacement adds
+        // `m eta` and `phi eta` (times one, exactly); mode acceleration `corr inert` and
+        // `-phi inert / omega^2` (`de + phi inert (-1/w^2)` is `de - phi inert / w^2` to the
+        // bit: negation is exact).
+        let displacement = self.recovery == Recovery::ModeDisplacement;
+        for j in 0..m {
+            let a = eta_dd[j];
+            let (x, z) = match displacement {
+                true => (eta[j], 1.0),
+                false => (a + self.twozw[j] * etd[j], -self.inv_w2[j]),
+            };
+            let (phi, f) = (
+                self.chunks::<C>(&self.phi, j, lo),
+                self.chunks::<C>(&self.moment, j, lo),
+            );
+            for c in 0..C {
+                for l in 0..LANES {
+                    acc[c][l] += phi[c][l] * a;
+                }
+                for l in 0..LANES {
+                    mo[c][l] += f[c][l] * x;
+                }
+                for l in 0..LANES {
+                    de[c][l] += phi[c][l] * x * z;
                 }
             }
-            Recovery::ModeAcceleration => {
-                for j in 0..m {
-                    let (v, a) = (etd[j], eta_dd[j]);
-                    let (tzw, iw2) = (self.twozw[j], self.inv_w2[j]);
-                    let inert = a + tzw * v;
-                    let (phi, corr) = (
-                        self.chunks::<C>(&self.phi, j, lo),
-                        self.chunks::<C>(&self.moment, j, lo),
-                    );
-                    for c in 0..C {
-                        for l in 0..LANES {
-                            acc[c][l] += phi[c][l] * a;
-                        }
-                        for l in 0..LANES {
-                            mo[c][l] += corr[c][l] * inert;
-                        }
-                        for l in 0..LANES {
-                            de[c][l] -= phi[c][l] * inert * iw2;
-                        }
-                    }
-                }
-                let lines = self
-                    .lines
-                    .as_ref()
-                    .expect("mode acceleration has its lines");
-                self.add_tyres::<C>(lines, lo, state, (&mut mo, &mut de));
-            }
+        }
+        if let Some(lines) = &self.lines {
+            self.add_tyres::<C>(lines, lo, state, (&mut mo, &mut de));
         }
         for c in 0..C {
             for l in 0..LANES {
@@ -309,6 +290,53 @@ impl BlockProbes {
                     de[c][l] -= f * dv;
                 }
             }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::crossing::integrate::{FastStepper, Newmark, Stepper};
+    use crate::crossing::response::{MidspanProbes, StaticMethod};
+    use crate::crossing::scenario::{BridgeModel, Scenario};
+
+    #[test]
+    fn the_avx2_build_recovers_what_the_portable_one_does() {
+        // No fused multiply-add in either build, so the two give the same bits at every
+        // instant of a crossing of five continuous spans (a chunk and a lane), both recoveries.
+        for method in [StaticMethod::Exact, StaticMethod::Modal] {
+            let s = Scenario {
+                spans: 5,
+                span_length_m: 20.0,
+                modes: 2,
+                bridge: BridgeModel::Continuous,
+                static_method: method,
+                ..Default::default()
+            };
+            let sys = s.system().unwrap();
+            let probes = MidspanProbes::new(&sys, method);
+            let group = &probes.groups()[0];
+            assert_eq!(group.spans(), &[0, 1, 2, 3, 4]);
+            let mut st = FastStepper::new(&sys, Newmark::default(), 2e-3).unwrap();
+            let (mut wide, mut portable) =
+                (vec![Midspan::default(); 5], vec![Midspan::default(); 5]);
+            let bits = |m: &[Midspan]| -> Vec<u64> {
+                m.iter()
+                    .flat_map(|r| [r.moment, r.deflection, r.acceleration].map(f64::to_bits))
+                    .collect()
+            };
+            let mut peak = 0.0f64;
+            while st.state().time < sys.duration() {
+                st.step().unwrap();
+                let state = st.state();
+                group.eval(&state, &mut wide);
+                group.eval_lanes(&state, &mut portable);
+                assert_eq!(bits(&wide), bits(&portable), "step {}", state.step);
+                peak = peak.max(wide[2].moment);
+            }
+            // The B-double's static moment at a 20 m midspan is of order 1e6 N m.
+            assert!(peak > 1e5, "the girder was loaded: {peak}");
         }
     }
 }

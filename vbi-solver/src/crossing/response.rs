@@ -251,6 +251,12 @@ impl MidspanProbes {
         }
     }
 
+    /// The blocks over several spans, recovered together.
+    #[cfg(test)]
+    pub(crate) fn groups(&self) -> &[BlockProbes] {
+        &self.groups
+    }
+
     /// The block whose modes give span `k`'s response.
     pub fn block(&self, k: usize) -> usize {
         self.probes[k].block
