@@ -31,6 +31,11 @@ pub struct RunArgs {
     /// Built-in vehicle name or vehicle RON file.
     #[arg(long, value_name = "NAME|FILE.ron")]
     vehicle: Option<String>,
+    /// Bridge model: `simple` (discontinuous simply-supported spans, the paper's) or
+    /// `continuous` (one girder over every support, pinned at each); a scenario file may also
+    /// name a modal file.
+    #[arg(long, value_name = "simple|continuous")]
+    bridge: Option<BridgeModel>,
     /// Number of equal spans.
     #[arg(long, value_name = "N", allow_negative_numbers = true, value_parser = whole::<usize>)]
     spans: Option<usize>,
@@ -331,7 +336,7 @@ fn run_help() -> String {
     let d = Scenario::default();
     format!(
         "Defaults (the embedded scenario; a --scenario file's fields replace them):
-  --vehicle {} --spans {} --span-length-m {} --speed-kmh {} --hog-mm L/400
+  --vehicle {} --bridge simple --spans {} --span-length-m {} --speed-kmh {} --hog-mm L/400
   --roughness none --roughness-joints continuous --seed {} --damping-ratio {} --modes {}
   --static-loads the vehicle's own --static exact
   bridge: {} kg/m, EI {} N m^2 (a scenario file sets them)
@@ -341,6 +346,7 @@ Examples:
   vbi run --roughness B --seed 7 --history h.csv
   vbi run --platoon 2 --gap-m 10 --spans 3   # two B-doubles, 10 m from rear axle to front
   vbi run --spans 2 --sections-m 14,28,42     # midspan, pier and midspan of 28 m spans
+  vbi run --bridge continuous --spans 3       # one girder over the four supports
   vbi run --scenario s.ron --json > run.json",
         d.vehicle,
         d.spans,
@@ -400,6 +406,9 @@ impl RunArgs {
         self.refuse_conflicts(&s)?;
         if let Some(v) = &self.vehicle {
             s.vehicle = v.clone();
+        }
+        if let Some(b) = &self.bridge {
+            s.bridge = b.clone();
         }
         if let Some(n) = self.spans {
             s.spans = n;

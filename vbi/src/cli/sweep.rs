@@ -185,14 +185,9 @@ impl SweepArgs {
         if let Some(v) = &self.bridge {
             st.bridge = v
                 .split(',')
-                .map(|w| match w.trim().to_ascii_lowercase().as_str() {
-                    "simple" => Ok(BridgeModel::Simple),
-                    "continuous" => Ok(BridgeModel::Continuous),
-                    _ => Err(CliError::Input(format!(
-                        "option `--bridge`: `{}` is not `simple` or `continuous` (a study file \
-                         lists modal files as `Modal(file: \"modes.csv\")`)",
-                        w.trim()
-                    ))),
+                .map(|w| {
+                    w.parse::<BridgeModel>()
+                        .map_err(|e| CliError::Input(format!("option `--bridge`: {e}")))
                 })
                 .collect::<Result<_, _>>()?;
         }

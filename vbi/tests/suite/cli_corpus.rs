@@ -251,6 +251,16 @@ fn command_line_misuse() {
             "option `--seed` has no effect on a smooth road",
         ),
         (
+            &["run", "--bridge", "arch"],
+            2,
+            "`arch` is not `simple` or `continuous`",
+        ),
+        (
+            &["sweep", "--bridge", "simple,arch", "--out", "never.csv"],
+            2,
+            "option `--bridge`: `arch` is not `simple` or `continuous`",
+        ),
+        (
             &["run", "--roughness-joints", "independent"],
             2,
             "option `--roughness-joints` has no effect on a smooth road",

@@ -119,6 +119,40 @@ fn the_header_of_a_continuous_girder_says_so_with_its_own_first_frequency() {
 }
 
 #[test]
+fn bridge_option_runs_what_the_scenario_field_runs() {
+    // `--bridge continuous` is the scenario's `bridge: Continuous`: the same JSON to the
+    // byte, and a girder's (not the simple spans') static moment, which continuity lowers.
+    let dir = std::env::temp_dir().join(format!("vbi-run-bridge-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("c.ron");
+    std::fs::write(&file, "(spans: 3, modes: 4, bridge: Continuous)").unwrap();
+    let by_file = vbi(&["run", "--scenario", file.to_str().unwrap(), "--json"]);
+    let by_option = vbi(&[
+        "run",
+        "--bridge",
+        "continuous",
+        "--spans",
+        "3",
+        "--modes",
+        "4",
+        "--json",
+    ]);
+    let simple = vbi(&[
+        "run", "--bridge", "Simple", "--spans", "3", "--modes", "4", "--json",
+    ]);
+    let _ = std::fs::remove_dir_all(&dir);
+    assert_eq!(by_file, by_option);
+    let moment = |json: &str| -> f64 {
+        let v: serde_json::Value = serde_json::from_str(json).unwrap();
+        v["spans"][0]["max_static_moment_nm"].as_f64().unwrap()
+    };
+    assert!(
+        moment(&by_option) < moment(&simple),
+        "{by_option}\n{simple}"
+    );
+}
+
+#[test]
 fn a_deck_that_twists_states_its_torsional_frequency_and_prints_the_torsion_table() {
     let (l, gj, ip) = (20.0_f64, 2.0e10_f64, 1.5e5_f64);
     let dir = std::env::temp_dir().join(format!("vbi-run-twist-{}", std::process::id()));

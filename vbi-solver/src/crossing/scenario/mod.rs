@@ -219,6 +219,24 @@ impl BridgeModel {
     }
 }
 
+impl std::str::FromStr for BridgeModel {
+    type Err = kane_core::parse::ParseChoiceError;
+
+    /// `simple` or `continuous`, in any case (the RON words); a modal file is named in a
+    /// scenario or study file, as `Modal(file: "modes.csv")`.
+    fn from_str(s: &str) -> Result<BridgeModel, Self::Err> {
+        match s.trim().to_ascii_lowercase().as_str() {
+            "simple" => Ok(BridgeModel::Simple),
+            "continuous" => Ok(BridgeModel::Continuous),
+            _ => Err(kane_core::parse::ParseChoiceError {
+                given: s.to_string(),
+                expected: "`simple` or `continuous` (a scenario or study file names a modal \
+                           file as `Modal(file: \"modes.csv\")`)",
+            }),
+        }
+    }
+}
+
 /// `static_loads` as files spell it: the bare choice (`Given`, `Equilibrium`) for `Some`, the
 /// field left out for `None`, so files written before the field was optional read unchanged.
 mod loads_field {
