@@ -254,6 +254,72 @@ pub fn locate(nodes: &[f64], x: f64) -> Hermite {
     Hermite::at(k, nodes[k], nodes[k + 1], x)
 }
 
+/// A mesh's nodes with an index for [`locate`] in a few comparisons instead of a binary
+/// search: buckets as wide as the shortest element, each holding the element where it starts,
+/// so a point's element is at most a few nodes on from its bucket's. It finds the element
+/// [`locate`] finds (test), and so gives the same weights to the bit.
+#[derive(Clone, Debug, PartialEq)]
+pub struct NodeIndex {
+    nodes: Vec<f64>,
+    /// Buckets per metre.
+    inv_h: f64,
+    /// Per bucket `b`, the element `locate` finds at `b / inv_h` (a lower bound of the element
+    /// of every point beyond it).
+    first: Vec<usize>,
+}
+
+impl NodeIndex {
+    /// At most this many buckets per node (a mesh with one very short element has coarser
+    /// buckets and walks further).
+    const BUCKETS_PER_NODE: usize = 8;
+
+    /// The index of `nodes` (increasing from 0, at least two).
+    pub fn new(nodes: &[f64]) -> NodeIndex {
+        let last = nodes[nodes.len() - 1];
+        let shortest = nodes
+            .windows(2)
+            .map(|w| w[1] - w[0])
+            .fold(f64::INFINITY, f64::min);
+        let buckets = ((last / shortest).ceil() as usize + 1)
+            .min(Self::BUCKETS_PER_NODE * nodes.len())
+            .max(1);
+        let inv_h = buckets as f64 / last;
+        let first = (0..=buckets)
+            .map(|b| locate(nodes, b as f64 / inv_h).node)
+            .collect();
+        NodeIndex {
+            nodes: nodes.to_vec(),
+            inv_h,
+            first,
+        }
+    }
+
+    /// The nodes.
+    pub fn nodes(&self) -> &[f64] {
+        &self.nodes
+    }
+
+    /// [`locate`] on the nodes: the same element and weights.
+    #[inline]
+    pub fn locate(&self, x: f64) -> Hermite {
+        let nodes = &self.nodes;
+        if x.is_nan() || x < 0.0 {
+            return locate(nodes, x);
+        }
+        // One bucket back from the point's: its start is below the point whatever the rounding
+        // of the product.
+        let b = ((x * self.inv_h) as usize)
+            .saturating_sub(1)
+            .min(self.first.len() - 1);
+        let last = nodes.len() - 2;
+        let mut k = self.first[b];
+        while k < last && nodes[k + 1] <= x {
+            k += 1;
+        }
+        Hermite::at(k, nodes[k], nodes[k + 1], x)
+    }
+}
+
 /// One modal block of a bridge.
 #[derive(Clone, Debug)]
 pub struct ModalBlock {
@@ -489,6 +555,53 @@ mod tests {
         for (x, want) in [(0.0, 2.0), (0.5, 2.0), (1.0, 2.0), (1.5, 3.0), (3.0, 3.0)] {
             modes.shears_into(x, &mut v);
             assert_eq!(v[0], want, "x {x}");
+        }
+    }
+
+    #[test]
+    fn the_node_index_finds_the_element_the_binary_search_finds() {
+        // Uniform, graded (a one-span girder's 16 elements next to a 40 m span's 40) and
+        // irregular meshes, one with a very short element (coarser buckets), at random points,
+        // at every node and a hair either side, off both ends, and at NaN: the same element
+        // and the same weights to the bit.
+        let graded: Vec<f64> = (0..=16)
+            .map(|i| i as f64 * 15.0 / 16.0)
+            .chain((1..=40).map(|i| 15.0 + i as f64))
+            .collect();
+        let mut rng = 0x2545_f491_4f6c_dd1du64;
+        let mut uniform01 = move || {
+            rng ^= rng << 13;
+            rng ^= rng >> 7;
+            rng ^= rng << 17;
+            (rng >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut irregular = vec![0.0];
+        for _ in 0..200 {
+            irregular.push(irregular.last().unwrap() + 0.05 + uniform01());
+        }
+        let tiny = vec![0.0, 1e-6, 1.0, 2.0, 30.0];
+        let uniform: Vec<f64> = (0..=600).map(|i| i as f64 * 0.7).collect();
+        for nodes in [uniform, graded, irregular, tiny] {
+            let index = NodeIndex::new(&nodes);
+            let last = *nodes.last().unwrap();
+            let mut points: Vec<f64> = (0..5000).map(|_| uniform01() * last).collect();
+            for &n in &nodes {
+                points.extend([n, n.next_up(), n.next_down()]);
+            }
+            points.extend([
+                -1.0,
+                -0.0,
+                last * 2.0,
+                f64::INFINITY,
+                f64::NEG_INFINITY,
+                f64::NAN,
+            ]);
+            for x in points {
+                let (want, got) = (locate(&nodes, x), index.locate(x));
+                assert_eq!(want.node, got.node, "x {x}");
+                assert_eq!(want.h.map(f64::to_bits), got.h.map(f64::to_bits), "x {x}");
+                assert_eq!(want.xi.to_bits(), got.xi.to_bits(), "x {x}");
+            }
         }
     }
 

@@ -22,7 +22,7 @@ use std::sync::{Arc, OnceLock};
 use faer::linalg::solvers::Solve;
 use faer::{Mat, Side};
 
-use crate::bridge::block::{SampledModes, locate};
+use crate::bridge::block::{NodeIndex, SampledModes, locate};
 use crate::bridge::span::Span;
 
 /// Why a girder's modes cannot be computed.
@@ -433,6 +433,8 @@ pub struct SectionLines {
     shear: (Vec<f64>, Vec<f64>),
     /// Downward deflection at `x`: values and slopes at the nodes.
     deflection: (Vec<f64>, Vec<f64>),
+    /// The nodes' index: the lines are evaluated at thousands of load positions.
+    index: NodeIndex,
 }
 
 impl GirderStatics {
@@ -483,6 +485,7 @@ impl GirderStatics {
                 (0..nn).map(|n| get(2 * n)).collect(),
                 (0..nn).map(|n| get(2 * n + 1)).collect(),
             ),
+            index: NodeIndex::new(&self.nodes),
         }
     }
 
@@ -512,7 +515,7 @@ impl SectionLines {
         if !(0.0..=*self.nodes.last().unwrap()).contains(&a) {
             return 0.0;
         }
-        locate(&self.nodes, a).eval(&self.moment.0, &self.moment.1) - (self.x - a).max(0.0)
+        self.index.locate(a).eval(&self.moment.0, &self.moment.1) - (self.x - a).max(0.0)
     }
 
     /// Shear force at the section per unit downward load at `a` (`dM/dx`, positive when the
@@ -524,7 +527,7 @@ impl SectionLines {
             return 0.0;
         }
         let left = if a < self.x { 1.0 } else { 0.0 };
-        locate(&self.nodes, a).eval(&self.shear.0, &self.shear.1) - left
+        self.index.locate(a).eval(&self.shear.0, &self.shear.1) - left
     }
 
     /// Downward deflection at the section per unit downward load at `a`.
@@ -532,7 +535,9 @@ impl SectionLines {
         if !(0.0..=*self.nodes.last().unwrap()).contains(&a) {
             return 0.0;
         }
-        locate(&self.nodes, a).eval(&self.deflection.0, &self.deflection.1)
+        self.index
+            .locate(a)
+            .eval(&self.deflection.0, &self.deflection.1)
     }
 }
 

@@ -14,7 +14,7 @@
 // Numeric kernels index parallel arrays with one loop variable.
 #![allow(clippy::needless_range_loop)]
 
-use crate::bridge::block::locate;
+use crate::bridge::block::NodeIndex;
 use crate::bridge::girder::SectionLines;
 use crate::crossing::history::Midspan;
 use crate::crossing::integrate::State;
@@ -49,7 +49,7 @@ pub(crate) struct SpanProbe<'a> {
 /// Influence lines of the block's midspans at the mesh nodes, node-major across the spans.
 #[derive(Clone, Debug)]
 struct NodeLines {
-    nodes: Vec<f64>,
+    index: NodeIndex,
     /// Each span's section, m from the block's start (padding lanes: 0).
     x: Vec<f64>,
     /// Moment lines (without the `max(x - a, 0)` term) and deflection lines: values and
@@ -109,7 +109,7 @@ impl BlockProbes {
             let first = spans[0].1.lines.expect("mode acceleration needs the lines");
             let nn = first.nodes.len();
             let mut l = NodeLines {
-                nodes: first.nodes.clone(),
+                index: NodeIndex::new(&first.nodes),
                 x: vec![0.0; width],
                 mv: vec![0.0; nn * width],
                 ms: vec![0.0; nn * width],
@@ -119,7 +119,8 @@ impl BlockProbes {
             for (lane, (_, p)) in spans.iter().enumerate() {
                 let s = p.lines.expect("mode acceleration needs the lines");
                 assert_eq!(
-                    s.nodes, l.nodes,
+                    s.nodes,
+                    l.index.nodes(),
                     "the sections of one girder share its mesh"
                 );
                 l.x[lane] = s.x;
@@ -245,7 +246,7 @@ impl BlockProbes {
 
     /// The tyre forces on the block through the exact lines, as
     /// [`SectionLines::moment`] and [`SectionLines::deflection`] evaluate them; each tyre
-    /// located in the mesh once.
+    /// located in the mesh once, by its index.
     #[inline(always)]
     fn add_tyres<const C: usize>(
         &self,
@@ -254,7 +255,7 @@ impl BlockProbes {
         state: &State<'_>,
         (mo, de): (&mut [[f64; LANES]; C], &mut [[f64; LANES]; C]),
     ) {
-        let (w, last) = (self.width, *lines.nodes.last().unwrap_or(&0.0));
+        let (w, last) = (self.width, *lines.index.nodes().last().unwrap_or(&0.0));
         let x = &lines.x[lo..lo + C * LANES];
         let tyres = state.tyre_block.iter().zip(state.tyre_x);
         for ((&s, &tx), &f) in tyres.zip(state.tyre_forces) {
@@ -272,7 +273,7 @@ impl BlockProbes {
                 }
                 continue;
             }
-            let h = locate(&lines.nodes, a);
+            let h = lines.index.locate(a);
             let (n0, n1) = (h.node * w + lo, (h.node + 1) * w + lo);
             let [h0, h1, h2, h3] = h.h;
             for c in 0..C {
