@@ -280,7 +280,8 @@ impl NodeIndex {
             .windows(2)
             .map(|w| w[1] - w[0])
             .fold(f64::INFINITY, f64::min);
-        let buckets = ((last / shortest).ceil() as usize + 1)
+        let buckets = ((last / shortest).ceil() as usize)
+            .saturating_add(1)
             .min(Self::BUCKETS_PER_NODE * nodes.len())
             .max(1);
         let inv_h = buckets as f64 / last;
@@ -561,7 +562,8 @@ mod tests {
     #[test]
     fn the_node_index_finds_the_element_the_binary_search_finds() {
         // Uniform, graded (a one-span girder's 16 elements next to a 40 m span's 40) and
-        // irregular meshes, one with a very short element (coarser buckets), at random points,
+        // irregular meshes, one with a very short element (coarser buckets), one with a
+        // repeated node (no shortest element), at random points,
         // at every node and a hair either side, off both ends, and at NaN: the same element
         // and the same weights to the bit.
         let graded: Vec<f64> = (0..=16)
@@ -580,8 +582,9 @@ mod tests {
             irregular.push(irregular.last().unwrap() + 0.05 + uniform01());
         }
         let tiny = vec![0.0, 1e-6, 1.0, 2.0, 30.0];
+        let repeated = vec![0.0, 1.0, 1.0, 2.5];
         let uniform: Vec<f64> = (0..=600).map(|i| i as f64 * 0.7).collect();
-        for nodes in [uniform, graded, irregular, tiny] {
+        for nodes in [uniform, graded, irregular, tiny, repeated] {
             let index = NodeIndex::new(&nodes);
             let last = *nodes.last().unwrap();
             let mut points: Vec<f64> = (0..5000).map(|_| uniform01() * last).collect();
