@@ -25,24 +25,15 @@ const LANES: usize = 4;
 /// Chunks whose sums stay in registers through one pass over the modes (three sums a chunk).
 const MAX_CHUNKS: usize = 4;
 
-/// How the spans of a block are recovered (as the one-span recovery chooses).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) enum Recovery {
-    /// Mode displacement: `acc += phi a`, `mo += m eta`, `de += phi eta`.
-    ModeDisplacement,
-    /// Mode acceleration: the inertia-and-damping correction of the modes, then the exact
-    /// influence lines of the tyre forces.
-    ModeAcceleration,
-}
-
 /// One span's part of a block, as its one-span probe holds it.
 pub(crate) struct SpanProbe<'a> {
     /// Mode shapes at the midspan.
     pub phi: &'a [f64],
-    /// The moment factors of the modes (mode displacement) or their corrections (mode
-    /// acceleration).
+    /// The moment factors of the modes (recovery by mode displacement: no `lines`) or their
+    /// inertia-and-damping corrections (by mode acceleration: with `lines`).
     pub moment: &'a [f64],
-    /// The section's static influence lines (mode acceleration only).
+    /// The section's exact static influence lines, which the tyre forces go through (mode
+    /// acceleration); `None` for mode displacement.
     pub lines: Option<&'a SectionLines>,
 }
 
@@ -72,13 +63,13 @@ pub(crate) struct BlockProbes {
     /// Lanes: the span count rounded up to whole chunks.
     width: usize,
     modes: usize,
-    recovery: Recovery,
     /// Mode-major across the spans, `[j * width + lane]` (padding lanes: 0).
     phi: Vec<f64>,
     moment: Vec<f64>,
     /// Per mode, the block's `2 zeta omega` and `1 / omega^2` (every span's alike).
     twozw: Vec<f64>,
     inv_w2: Vec<f64>,
+    /// The exact lines of a recovery by mode acceleration; `None`: by mode displacement.
     lines: Option<NodeLines>,
     /// Whether the CPU runs the AVX2 build.
     wide: bool,
@@ -87,13 +78,12 @@ pub(crate) struct BlockProbes {
 impl BlockProbes {
     /// The midspans `spans` (span indices, with their probes) of block `block`, which starts
     /// at `block_start` and whose modal coordinates start at `offset` in the state; `twozw`
-    /// and `inv_w2` are the block's per mode. Every probe carries `lines` under mode
-    /// acceleration.
+    /// and `inv_w2` are the block's per mode. The probes recover by mode acceleration if they
+    /// carry `lines` (all of them), by mode displacement if none does.
     pub fn new(
         (block, block_start, offset): (usize, f64, usize),
         spans: &[(usize, SpanProbe<'_>)],
         (twozw, inv_w2): (&[f64], &[f64]),
-        recovery: Recovery,
     ) -> BlockProbes {
         let width = spans.len().next_multiple_of(LANES);
         let modes = twozw.len();
@@ -105,8 +95,7 @@ impl BlockProbes {
                 moment[j * width + lane] = p.moment[j];
             }
         }
-        let lines = (recovery == Recovery::ModeAcceleration).then(|| {
-            let first = spans[0].1.lines.expect("mode acceleration needs the lines");
+        let lines = spans[0].1.lines.map(|first| {
             let nn = first.nodes.len();
             let mut l = NodeLines {
                 index: NodeIndex::new(&first.nodes),
@@ -117,7 +106,9 @@ impl BlockProbes {
                 ds: vec![0.0; nn * width],
             };
             for (lane, (_, p)) in spans.iter().enumerate() {
-                let s = p.lines.expect("mode acceleration needs the lines");
+                let s = p
+                    .lines
+                    .expect("every probe of a block carries lines, or none");
                 assert_eq!(
                     s.nodes,
                     l.index.nodes(),
@@ -139,7 +130,6 @@ impl BlockProbes {
             spans: spans.iter().map(|(k, _)| *k).collect(),
             width,
             modes,
-            recovery,
             phi,
             moment,
             twozw: twozw.to_vec(),
@@ -198,7 +188,7 @@ impl BlockProbes {
         // `m eta` and `phi eta` (times one, exactly); mode acceleration `corr inert` and
         // `-phi inert / omega^2` (`de + phi inert (-1/w^2)` is `de - phi inert / w^2` to the
         // bit: negation is exact).
-        let displacement = self.recovery == Recovery::ModeDisplacement;
+        let displacement = self.lines.is_none();
         for j in 0..m {
             let a = eta_dd[j];
             let (x, z) = match displacement {

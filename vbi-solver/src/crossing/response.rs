@@ -24,7 +24,7 @@ use crate::bridge::block::BlockShape;
 use crate::bridge::girder::SectionLines;
 use crate::bridge::span::{deflection_influence, moment_influence};
 use crate::bridge::viaduct::Statics;
-use crate::crossing::block_probes::{BlockProbes, Recovery, SpanProbe};
+use crate::crossing::block_probes::{BlockProbes, SpanProbe};
 use crate::crossing::coupling::CoupledSystem;
 pub use crate::crossing::history::{History, Midspan};
 use crate::crossing::history::{Layout, Observer, PROGRESS_EVERY, Sample, Unobserved};
@@ -144,12 +144,8 @@ fn block_groups(
                 })
                 .collect();
             let first = &probes[spans[0].0];
-            let recovery = match spans[0].1.lines {
-                Some(_) => Recovery::ModeAcceleration,
-                None => Recovery::ModeDisplacement,
-            };
             let at = (b, first.block_start, offs[b]);
-            BlockProbes::new(at, &spans, (&first.twozw, &first.inv_w2), recovery)
+            BlockProbes::new(at, &spans, (&first.twozw, &first.inv_w2))
         })
         .collect();
     (groups, grouped)

@@ -14,9 +14,9 @@ use std::path::{Path, PathBuf};
 
 use super::SweepError;
 use super::table::{
-    CASE, CASE_ID, COLUMNS, CONTACT, DECK, DT, ERROR, HEADER, RESULTS, SHARING, SPAN, STEP,
-    STUDY_CASES, STUDY_ID, StudyMark, TORSION, TRAFFIC, deck_inputs, has_deck_results,
-    header_mismatch, inputs, traffic_inputs,
+    CASE, CASE_ID, COLUMNS, CONTACT, DECK, DT, ERROR, HEADER, LIFT_OFF, RESULTS, SHARING, SPAN,
+    STEP, STUDY_CASES, STUDY_ID, StudyMark, TORSION, TRAFFIC, TYRE_RATIO, deck_inputs,
+    has_deck_results, header_mismatch, inputs, traffic_inputs,
 };
 use crate::files::{self, AtomicFile, FileError};
 use crate::study::Case;
@@ -254,8 +254,8 @@ fn check(f: &[&str], case: &Case, sharing: bool, step: bool) -> Result<usize, St
         }
         // The least tyre force ratio: a number (empty only for a vehicle without loaded
         // tyres), and a glued tyre that fell below zero is named.
-        let ratio = f[CONTACT.start];
-        let named = !f[CONTACT.start + 1].is_empty();
+        let ratio = f[TYRE_RATIO];
+        let named = !f[LIFT_OFF].is_empty();
         if !(ratio.is_empty() || finite(ratio))
             || (ratio.parse::<f64>().is_ok_and(|r| r < 0.0) && !named)
         {

@@ -750,7 +750,7 @@ fn flagged_cases(text: &str) -> (usize, usize) {
         if f.len() != table::COLUMNS {
             continue;
         }
-        if !f[table::CONTACT.start + 1].is_empty() {
+        if !f[table::LIFT_OFF].is_empty() {
             lifted.insert(f[table::CASE_ID]);
         }
         if f[table::STEP]
@@ -836,6 +836,13 @@ fn check_steps(
         moved: Vec<f64>,
         stopped: bool,
     }
+    impl Check {
+        /// Count the crossings and steps of another run `r`.
+        fn add(&mut self, r: &ItemResult) {
+            self.crossings += r.crossings;
+            self.steps += r.steps;
+        }
+    }
     let mut checks: Vec<Option<Check>> = (results.iter())
         .map(|r| {
             r.as_ref().ok().map(|g| Check {
@@ -860,8 +867,7 @@ fn check_steps(
         match r {
             Ok(coarse) => {
                 let (c, got) = (checks[i].as_mut().expect("checked"), &results[i]);
-                c.crossings += coarse.crossings;
-                c.steps += coarse.steps;
+                c.add(&coarse);
                 c.moved = changes(got.as_ref().expect("checked"), &coarse);
             }
             Err(e) if refused(&e) => halves.push((i, dt(results, i) / 2.0)),
@@ -872,8 +878,7 @@ fn check_steps(
         match r {
             Ok(finer) => {
                 let c = checks[i].as_mut().expect("checked");
-                c.crossings += finer.crossings;
-                c.steps += finer.steps;
+                c.add(&finer);
                 c.moved = changes(&finer, results[i].as_ref().expect("checked"));
                 if !own_step(i) && fails(&c.moved) {
                     results[i] = Ok(finer);
@@ -900,8 +905,7 @@ fn check_steps(
             let c = checks[i].as_mut().expect("checked");
             match r {
                 Ok(finer) => {
-                    c.crossings += finer.crossings;
-                    c.steps += finer.steps;
+                    c.add(&finer);
                     c.moved = changes(&finer, results[i].as_ref().expect("checked"));
                     results[i] = Ok(finer);
                     c.halvings += 1;

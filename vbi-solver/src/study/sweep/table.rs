@@ -95,7 +95,11 @@ pub(super) const SHARING: std::ops::Range<usize> = 48..51;
 /// The tyre-force columns, last: the least tyre force over its static load of any tyre over
 /// the crossing, and the tyres that lifted off (empty when none did; always empty with
 /// separating tyres, which leave the road instead). Empty for a failed case.
-pub(super) const CONTACT: std::ops::Range<usize> = 51..53;
+pub(super) const CONTACT: std::ops::Range<usize> = TYRE_RATIO..LIFT_OFF + 1;
+/// Column of the least tyre force over its static load ([`CONTACT`]).
+pub(super) const TYRE_RATIO: usize = 51;
+/// Column of the tyres that lifted off ([`CONTACT`]).
+pub(super) const LIFT_OFF: usize = 52;
 /// The step-check column, last: the largest change of a span's DAF between the case's step
 /// and twice it (empty unless the study checks the step, and for a failed case).
 pub(super) const STEP: usize = 53;
@@ -547,6 +551,10 @@ mod tests {
         );
         assert_eq!(&h[SHARING], ["lsc_max", "peak_dlsc_max", "load_sharing"]);
         assert_eq!(&h[CONTACT], ["min_tyre_force_ratio", "lift_off"]);
+        assert_eq!(
+            (h[TYRE_RATIO], h[LIFT_OFF]),
+            ("min_tyre_force_ratio", "lift_off")
+        );
         assert_eq!((h[STEP], STEP), ("step_daf_change", CONTACT.end));
         assert_eq!(STEP + 1, COLUMNS);
     }
