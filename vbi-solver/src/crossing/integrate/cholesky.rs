@@ -1,10 +1,16 @@
 //! Cholesky solve of the small SPD contact system of the `FastStepper` step.
+//!
+//! The dense solves factor `A = L D L^T` with unit `L`: the step's latency chain is the
+//! factorization, column after column, and this form has no square root on it and one
+//! division a column. The envelope solve (several vehicles) keeps `L L^T`.
 
-/// Solve the small SPD system `A x = b` by Cholesky: `A` is `n x n`, row-major with rows
+/// Solve the small SPD system `A x = b` as `L D L^T`: `A` is `n x n`, row-major with rows
 /// `stride` apart, and only its lower triangle is read; `b` is overwritten with `x` and `A`'s
-/// contents are unspecified afterwards. Returns false when `A` is not positive definite.
+/// contents are unspecified afterwards. Returns false when `A` is not positive definite (a
+/// pivot `d_j` that is not positive, or NaN).
 /// Sizes up to 16 (the tyre counts of real vehicles) run a copy monomorphized for their size,
-/// on a fixed-size array whose loops have constant bounds; larger ones a general loop.
+/// on fixed-size arrays whose loops have constant bounds; larger ones a general loop with the
+/// same operations in the same order.
 pub fn solve(a: &mut [f64], stride: usize, b: &mut [f64], n: usize) -> bool {
     macro_rules! by_size {
         ($($k:literal)*) => {
@@ -17,29 +23,33 @@ pub fn solve(a: &mut [f64], stride: usize, b: &mut [f64], n: usize) -> bool {
     by_size!(1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16)
 }
 
-/// [`solve`] for `N x N`, on a copy in a fixed-size array.
+/// [`solve`] for `N x N`, on copies in fixed-size arrays.
 fn solve_fixed<const N: usize>(a: &[f64], stride: usize, b: &mut [f64]) -> bool {
+    // `c[i][k] = L_ik d_k` (the factor before its column is scaled), `l[i][k] = L_ik`,
+    // `rd[k] = 1 / d_k`.
+    let mut c = [[0.0; N]; N];
     let mut l = [[0.0; N]; N];
-    for (i, row) in l.iter_mut().enumerate() {
+    let mut rd = [0.0; N];
+    for (i, row) in c.iter_mut().enumerate() {
         row[..=i].copy_from_slice(&a[i * stride..i * stride + i + 1]);
     }
     for j in 0..N {
-        let mut d = l[j][j];
+        let mut d = c[j][j];
         for k in 0..j {
-            d -= l[j][k] * l[j][k];
+            d -= c[j][k] * l[j][k];
         }
         if d.is_nan() || d <= 0.0 {
             return false;
         }
-        // Keep the reciprocal of the pivot on the diagonal: one division per column.
-        let rd = 1.0 / d.sqrt();
-        l[j][j] = rd;
+        let r = 1.0 / d;
+        rd[j] = r;
         for i in j + 1..N {
-            let mut s = l[i][j];
+            let mut s = c[i][j];
             for k in 0..j {
-                s -= l[i][k] * l[j][k];
+                s -= c[i][k] * l[j][k];
             }
-            l[i][j] = s * rd;
+            c[i][j] = s;
+            l[i][j] = s * r;
         }
     }
     let mut x = [0.0; N];
@@ -48,48 +58,57 @@ fn solve_fixed<const N: usize>(a: &[f64], stride: usize, b: &mut [f64]) -> bool 
         for k in 0..i {
             x[i] -= l[i][k] * x[k];
         }
-        x[i] *= l[i][i];
+    }
+    for i in 0..N {
+        x[i] *= rd[i];
     }
     for i in (0..N).rev() {
         for k in i + 1..N {
             x[i] -= l[k][i] * x[k];
         }
-        x[i] *= l[i][i];
     }
     b[..N].copy_from_slice(&x);
     true
 }
 
-/// [`solve`] for any size, in place. Every inner loop runs over a contiguous row
-/// (the back substitution in column-oriented form).
+/// [`solve`] for any size: the operations of [`solve_fixed`], `L` in `a`'s lower triangle and
+/// the unscaled factor in a copy.
 fn solve_any(a: &mut [f64], stride: usize, b: &mut [f64], n: usize) -> bool {
-    let serial_dot = |x: &[f64], y: &[f64]| -> f64 { x.iter().zip(y).map(|(x, y)| x * y).sum() };
+    let mut c = vec![0.0; n * n];
+    let mut rd = vec![0.0; n];
+    for i in 0..n {
+        c[i * n..i * n + i + 1].copy_from_slice(&a[i * stride..i * stride + i + 1]);
+    }
     for j in 0..n {
-        let (head, tail) = a.split_at_mut((j + 1) * stride);
-        let (lj, ajj) = head[j * stride..j * stride + j + 1].split_at_mut(j);
-        let d = ajj[0] - serial_dot(lj, lj);
+        let mut d = c[j * n + j];
+        for k in 0..j {
+            d -= c[j * n + k] * a[j * stride + k];
+        }
         if d.is_nan() || d <= 0.0 {
             return false;
         }
-        // Keep the reciprocal of the pivot on the diagonal: one division per column.
-        let rd = 1.0 / d.sqrt();
-        ajj[0] = rd;
-        for ri in tail.chunks_mut(stride).take(n - j - 1) {
-            ri[j] = (ri[j] - serial_dot(&ri[..j], lj)) * rd;
+        let r = 1.0 / d;
+        rd[j] = r;
+        for i in j + 1..n {
+            let mut s = c[i * n + j];
+            for k in 0..j {
+                s -= c[i * n + k] * a[j * stride + k];
+            }
+            c[i * n + j] = s;
+            a[i * stride + j] = s * r;
         }
     }
-    // L y = b.
     for i in 0..n {
-        let ri = &a[i * stride..i * stride + i + 1];
-        b[i] = (b[i] - serial_dot(&ri[..i], &b[..i])) * ri[i];
+        for k in 0..i {
+            b[i] -= a[i * stride + k] * b[k];
+        }
     }
-    // L^T x = y, column by column: x_i = y_i / L_ii, then y_k -= L_ik x_i for k < i.
+    for (x, r) in b.iter_mut().zip(&rd) {
+        *x *= r;
+    }
     for i in (0..n).rev() {
-        let ri = &a[i * stride..i * stride + i + 1];
-        let xi = b[i] * ri[i];
-        b[i] = xi;
-        for (bk, l) in b[..i].iter_mut().zip(&ri[..i]) {
-            *bk -= l * xi;
+        for k in i + 1..n {
+            b[i] -= a[k * stride + i] * b[k];
         }
     }
     true

@@ -155,7 +155,7 @@ pub struct FastStepper<'s> {
     nt: usize,
     /// `nt` padded to whole chunks: the lanes.
     ntp: usize,
-    /// Whether the CPU has AVX2 (the step runs `FastStepper::advance_avx2`).
+    /// Whether the CPU has AVX2 and FMA (the step runs `FastStepper::advance_avx2`).
     #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
     wide: bool,
     /// Largest mode count of any block (the row count of a group's shape block).
@@ -352,7 +352,7 @@ impl<'s> FastStepper<'s> {
             nv: sys.vehicle_dofs(),
             nt,
             ntp,
-            wide: cpu_has_avx2(),
+            wide: cpu_has_avx2_fma(),
             maxm,
             sampled: sys
                 .viaduct
@@ -413,15 +413,16 @@ impl<'s> FastStepper<'s> {
         self.sys
     }
 
-    /// Run the portable build of the step even where the CPU has AVX2. The two builds give
-    /// bit-identical results (a test checks it); this is for that comparison and for timing.
+    /// Run the portable build of the step even where the CPU has AVX2 and FMA. The two builds
+    /// give bit-identical results (a test checks it); this is for that comparison and for
+    /// timing.
     pub fn portable(mut self) -> Self {
         self.wide = false;
         self
     }
 
-    /// Whether the step runs its AVX2 build (the CPU has AVX2 and [`FastStepper::portable`]
-    /// was not asked for).
+    /// Whether the step runs its AVX2 build (the CPU has AVX2 and FMA, and
+    /// [`FastStepper::portable`] was not asked for).
     pub fn uses_avx2(&self) -> bool {
         self.wide
     }
@@ -741,11 +742,23 @@ fn envelope(
     }
 }
 
-/// Whether the step can run its AVX2 build.
+/// Whether the midspan recovery can run its AVX2 build.
 pub(crate) fn cpu_has_avx2() -> bool {
     #[cfg(target_arch = "x86_64")]
     {
         std::arch::is_x86_feature_detected!("avx2")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
+/// Whether the step can run its AVX2 build, whose fused multiply-adds are instructions.
+pub(crate) fn cpu_has_avx2_fma() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
     }
     #[cfg(not(target_arch = "x86_64"))]
     {
@@ -857,7 +870,7 @@ impl FastStepper<'_> {
     fn advance_any(&mut self) -> Result<(), IntegrationError> {
         #[cfg(target_arch = "x86_64")]
         if self.wide {
-            // SAFETY: `wide` is set only when the CPU reports AVX2 (`FastStepper::new`).
+            // SAFETY: `wide` is set only when the CPU reports AVX2 and FMA (`FastStepper::new`).
             return unsafe { self.advance_avx2() };
         }
         self.advance()
@@ -996,11 +1009,13 @@ impl FastStepper<'_> {
         done
     }
 
-    /// [`FastStepper::advance`] compiled for AVX2: the lane kernels inlined into it run on
-    /// 256-bit registers, one instruction a chunk. Same operations in the same order as the
-    /// portable build (no fused multiply-add), so the results are bit-identical.
+    /// [`FastStepper::advance`] compiled for AVX2 and FMA: the lane kernels inlined into it run
+    /// on 256-bit registers, one instruction a chunk, and their `mul_add`s are fused
+    /// instructions. Same operations in the same order as the portable build, whose `mul_add`
+    /// is the C library's `fma` (rounded once, as the instruction), so the results are
+    /// bit-identical.
     #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
+    #[target_feature(enable = "avx2,fma")]
     fn advance_avx2(&mut self) -> Result<(), IntegrationError> {
         self.advance()
     }

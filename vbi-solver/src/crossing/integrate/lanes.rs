@@ -7,6 +7,11 @@
 //! a few packed multiply-adds and the accumulators stay in registers. Padding lanes hold exact
 //! zeros, so they add nothing to any result. The kernels are `inline(always)` so that they are
 //! compiled into the caller, including its AVX2 build.
+//!
+//! Every multiply-add of a sum is fused (`f64::mul_add`: one rounding, not two). In the AVX2
+//! build, which the step runs where the CPU also has FMA, that is one instruction for two;
+//! elsewhere it is the C library's `fma`, correctly rounded as the instruction is, so both
+//! builds give the same bits.
 
 /// Width of a chunk: four `f64`, one AVX register or two SSE2 registers.
 pub const LANES: usize = 4;
@@ -52,7 +57,7 @@ fn add_combination_block<const C: usize>(
         let row = &rows[j * stride..j * stride + C * LANES];
         for c in 0..C {
             for l in 0..LANES {
-                acc[c][l] += x * row[c * LANES + l];
+                acc[c][l] = x.mul_add(row[c * LANES + l], acc[c][l]);
             }
         }
     }
@@ -87,7 +92,7 @@ pub fn add_gram_rows(
                 let y = &ys[j * stride + c0 - base..j * stride + c0 - base + LANES];
                 for a in 0..LANES {
                     for q in 0..LANES {
-                        acc[a][q] += x[a] * y[q];
+                        acc[a][q] = x[a].mul_add(y[q], acc[a][q]);
                     }
                 }
             }
@@ -131,7 +136,7 @@ fn sub_products_block<const C: usize>(out: &mut [f64], rows: &[f64], stride: usi
         let mut acc = [0.0; LANES];
         for c in 0..C {
             for l in 0..LANES {
-                acc[l] += row[c * LANES + l] * x[c * LANES + l];
+                acc[l] = row[c * LANES + l].mul_add(x[c * LANES + l], acc[l]);
             }
         }
         *o -= (acc[0] + acc[1]) + (acc[2] + acc[3]);
@@ -145,7 +150,7 @@ pub fn dot(x: &[f64], y: &[f64]) -> f64 {
     let mut acc = [0.0; LANES];
     for (a, b) in x.chunks_exact(LANES).zip(y.chunks_exact(LANES)) {
         for l in 0..LANES {
-            acc[l] += a[l] * b[l];
+            acc[l] = a[l].mul_add(b[l], acc[l]);
         }
     }
     (acc[0] + acc[1]) + (acc[2] + acc[3])
@@ -184,7 +189,7 @@ pub fn sine_series(
             for l in 0..LANES {
                 ph[l] = amp * cur[l];
                 ps[l] = dj * cur[l];
-                let next = two_cos[l] * cur[l] - prev[l];
+                let next = two_cos[l].mul_add(cur[l], -prev[l]);
                 prev[l] = cur[l];
                 cur[l] = next;
             }

@@ -19,8 +19,8 @@
 //!   T^3 + N m)` flops and no allocation. Spans not under a tyre evolve as free diagonal modal
 //!   oscillators; spans not yet reached are skipped (exactly at rest). The kernels work on
 //!   tyre vectors padded to whole chunks of four lanes (`lanes`), so their inner loops are
-//!   fixed-width and vectorize; where the CPU has AVX2 the step runs a build for it, with
-//!   bit-identical results (see `fast`).
+//!   fixed-width and vectorize, and their multiply-adds are fused; where the CPU has AVX2 and
+//!   FMA the step runs a build for it, with bit-identical results (see `fast`).
 //! - [`DenseStepper`]: the plain reference. Assembles the whole coupled `(M, C, K, F)` with
 //!   faer every step and factors the full effective stiffness: `O((n_v + N m)^3)` per step.
 //!

@@ -74,7 +74,7 @@ pub(crate) enum BenchCommand {
         repeat: usize,
     },
     /// Whole crossings at dt 1 ms: SA5 over one 28 m span at 80 km/h (target 2 ms) and the
-    /// B-double over 15 spans at 100 km/h (target 20 ms), with the AVX2 and portable builds.
+    /// B-double over 15 spans at 100 km/h (target 20 ms), with the AVX2+FMA and portable builds.
     Crossing {
         /// Repetitions per case (median and fastest are reported), 1 to 1000.
         #[arg(long, value_name = "N", default_value_t = 30, allow_negative_numbers = true, value_parser = repeat)]
@@ -282,7 +282,7 @@ fn crossing(repeat: usize, out: &mut impl Write) -> Result<(), CliError> {
                 if portable || !wide {
                     "portable"
                 } else {
-                    "AVX2"
+                    "AVX2+FMA"
                 },
                 steps,
                 ms,
@@ -296,7 +296,7 @@ fn crossing(repeat: usize, out: &mut impl Write) -> Result<(), CliError> {
     if !wide {
         writeln!(
             out,
-            "\n(this CPU has no AVX2: both rows ran the portable build)"
+            "\n(this CPU lacks AVX2 or FMA: both rows ran the portable build)"
         )?;
     }
     Ok(())

@@ -27,7 +27,7 @@
 //! modal vector run once per slot over all tyres, those on other slots masked to zero, as the
 //! single stepper's group blocks hold zeros on the lanes of other groups.
 
-use super::{FastStepper, OFF_BRIDGE, cpu_has_avx2, free_oscillator};
+use super::{FastStepper, OFF_BRIDGE, cpu_has_avx2_fma, free_oscillator};
 use crate::bridge::block::{BlockShape, ModalBlock};
 use crate::bridge::span::SpanModel;
 use crate::crossing::integrate::IntegrationError;
@@ -125,7 +125,7 @@ impl<'s> Lockstep<'s> {
             nvp,
             ntp,
             gunit: f.units[0].gunit.clone(),
-            wide: cpu_has_avx2(),
+            wide: cpu_has_avx2_fma(),
             vcols: v((2 * nv + nt) * nvp),
             p0: v(nt * nt),
             g: v(nt * nv),
@@ -222,15 +222,15 @@ impl<'s> Lockstep<'s> {
     pub fn step(&mut self) -> [Result<(), IntegrationError>; WIDTH] {
         #[cfg(target_arch = "x86_64")]
         if self.wide {
-            // SAFETY: `wide` is set only when the CPU reports AVX2.
+            // SAFETY: `wide` is set only when the CPU reports AVX2 and FMA.
             return unsafe { self.step_avx2() };
         }
         self.step_lanes()
     }
 
-    /// [`Lockstep::step_lanes`] compiled for AVX2: every lane loop is one instruction.
+    /// [`Lockstep::step_lanes`] compiled for AVX2 and FMA: every lane loop is one instruction.
     #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
+    #[target_feature(enable = "avx2,fma")]
     fn step_avx2(&mut self) -> [Result<(), IntegrationError>; WIDTH] {
         self.step_lanes()
     }
@@ -444,7 +444,7 @@ fn shape_series(
                 for l in 0..WIDTH {
                     ph[q][l] = amp[l] * cur[q][l];
                     ps[q][l] = dj[l] * cur[q][l];
-                    let next = two_cos[q][l] * cur[q][l] - prev[q][l];
+                    let next = two_cos[q][l].mul_add(cur[q][l], -prev[q][l]);
                     prev[q][l] = cur[q][l];
                     cur[q][l] = next;
                 }
@@ -476,7 +476,7 @@ fn slot_products(
                 let p = &phi[j * ntp + 4 * b..j * ntp + 4 * b + 4];
                 for q in 0..4 {
                     for l in 0..WIDTH {
-                        acc[q][l] += y[l] * p[q][l];
+                        acc[q][l] = y[l].mul_add(p[q][l], acc[q][l]);
                     }
                 }
             }
@@ -511,7 +511,7 @@ fn sub_slot(out: &mut [V], psi: &[V], x: &[V], mk: &[V]) {
         for (p4, x4) in row.chunks_exact(4).zip(xm.chunks_exact(4)) {
             for q in 0..4 {
                 for l in 0..WIDTH {
-                    acc[q][l] += p4[q][l] * x4[q][l];
+                    acc[q][l] = p4[q][l].mul_add(x4[q][l], acc[q][l]);
                 }
             }
         }
@@ -533,7 +533,7 @@ fn combine(out: &mut [V], cols: &[V], coef: &[V]) {
             let c = &col[4 * b..4 * b + 4];
             for q in 0..4 {
                 for l in 0..WIDTH {
-                    acc[q][l] += x[l] * c[q][l];
+                    acc[q][l] = x[l].mul_add(c[q][l], acc[q][l]);
                 }
             }
         }
@@ -565,7 +565,7 @@ fn contact_matrix(
                 let p = &ps[kb..kb + 4];
                 for q in 0..4 {
                     for l in 0..WIDTH {
-                        acc[q][l] += x[l] * p[q][l];
+                        acc[q][l] = x[l].mul_add(p[q][l], acc[q][l]);
                     }
                 }
             }
@@ -610,7 +610,7 @@ fn tyre_tops(out: &mut [V], gunit: &[usize], g: &[V], q: &[V]) {
     }
 }
 
-/// Solve `E x = b` per lane by Cholesky, `E` `n x n` row-major (lower triangle read), `b`
+/// Solve `E x = b` per lane as `L D L^T`, `E` `n x n` row-major (lower triangle read), `b`
 /// overwritten with `x`: the operations of `cholesky::solve` for size `n`, in its order.
 /// Lane `l` is false where its `E` is not positive definite.
 #[inline(always)]
@@ -626,65 +626,63 @@ fn cholesky_lanes(e: &mut [V], b: &mut [V], n: usize) -> [bool; WIDTH] {
     by_size!(1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16)
 }
 
-/// [`cholesky_lanes`] for `N x N`: constant loop bounds.
+/// [`cholesky_lanes`] for `N x N`: constant loop bounds. `e` keeps the unscaled factor
+/// (`L_ik d_k`), `l` the unit one.
 #[inline(always)]
 fn cholesky_fixed<const N: usize>(e: &mut [V], b: &mut [V]) -> [bool; WIDTH] {
     let e = &mut e[..N * N];
     let b = &mut b[..N];
+    let mut l = [[ZERO; N]; N];
+    let mut rd = [ZERO; N];
     let mut ok = [true; WIDTH];
     for j in 0..N {
         let mut d = e[j * N + j];
         for k in 0..j {
-            let x = e[j * N + k];
-            for l in 0..WIDTH {
-                d[l] -= x[l] * x[l];
+            let (c, u) = (e[j * N + k], l[j][k]);
+            for w in 0..WIDTH {
+                d[w] -= c[w] * u[w];
             }
         }
-        let mut rd = ZERO;
-        for l in 0..WIDTH {
-            ok[l] &= d[l] > 0.0;
-            rd[l] = 1.0 / d[l].sqrt();
+        for w in 0..WIDTH {
+            ok[w] &= d[w] > 0.0;
+            rd[j][w] = 1.0 / d[w];
         }
-        e[j * N + j] = rd;
         for i in j + 1..N {
             let mut s = e[i * N + j];
             for k in 0..j {
-                let (a, c) = (e[i * N + k], e[j * N + k]);
-                for l in 0..WIDTH {
-                    s[l] -= a[l] * c[l];
+                let (c, u) = (e[i * N + k], l[j][k]);
+                for w in 0..WIDTH {
+                    s[w] -= c[w] * u[w];
                 }
             }
-            for l in 0..WIDTH {
-                s[l] *= rd[l];
-            }
             e[i * N + j] = s;
+            for w in 0..WIDTH {
+                l[i][j][w] = s[w] * rd[j][w];
+            }
         }
     }
     for i in 0..N {
         let mut x = b[i];
         for k in 0..i {
-            let (a, y) = (e[i * N + k], b[k]);
-            for l in 0..WIDTH {
-                x[l] -= a[l] * y[l];
+            let (u, y) = (l[i][k], b[k]);
+            for w in 0..WIDTH {
+                x[w] -= u[w] * y[w];
             }
         }
-        let d = e[i * N + i];
-        for l in 0..WIDTH {
-            x[l] *= d[l];
-        }
         b[i] = x;
+    }
+    for i in 0..N {
+        for w in 0..WIDTH {
+            b[i][w] *= rd[i][w];
+        }
     }
     for i in (0..N).rev() {
         let mut x = b[i];
         for k in i + 1..N {
-            let (a, y) = (e[k * N + i], b[k]);
-            for l in 0..WIDTH {
-                x[l] -= a[l] * y[l];
+            let (u, y) = (l[k][i], b[k]);
+            for w in 0..WIDTH {
+                x[w] -= u[w] * y[w];
             }
-        }
-        let d = e[i * N + i];
-        for l in 0..WIDTH {
-            x[l] *= d[l];
         }
         b[i] = x;
     }
