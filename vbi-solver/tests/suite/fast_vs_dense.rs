@@ -202,8 +202,8 @@ fn agree_for_tyres_under_a_rigid_body() {
 #[test]
 fn avx2_and_portable_builds_of_the_step_are_bit_identical() {
     // Same operations in the same order (no reassociation), only the register width differs
-    // and how a fused multiply-add is computed: an instruction in the AVX2+FMA build, the C
-    // library's `fma` in the portable one, both rounded once. On a CPU without AVX2 and FMA
+    // and how a fused multiply-add is computed: an instruction in the AVX2+FMA build, the
+    // runtime's `fma` in the portable one, both rounded once. On a CPU without AVX2 and FMA
     // both runs take the portable build. Nine
     // tyres in three chunks of lanes over up to three spans; and spans that twist under a 3-D
     // truck in a lane (the torsional rows' second recurrence).

@@ -1012,7 +1012,7 @@ impl FastStepper<'_> {
     /// [`FastStepper::advance`] compiled for AVX2 and FMA: the lane kernels inlined into it run
     /// on 256-bit registers, one instruction a chunk, and their `mul_add`s are fused
     /// instructions. Same operations in the same order as the portable build, whose `mul_add`
-    /// is the C library's `fma` (rounded once, as the instruction), so the results are
+    /// is the runtime's `fma` (rounded once, as the instruction), so the results are
     /// bit-identical.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]

@@ -10,8 +10,9 @@
 //!
 //! Every multiply-add of a sum is fused (`f64::mul_add`: one rounding, not two). In the AVX2
 //! build, which the step runs where the CPU also has FMA, that is one instruction for two;
-//! elsewhere it is the C library's `fma`, correctly rounded as the instruction is, so both
-//! builds give the same bits.
+//! elsewhere it is a call to the runtime's `fma` (Rust's `compiler_builtins` libm: the
+//! instruction where the CPU has it, else a software routine), correctly rounded as the
+//! instruction is, so both builds give the same bits.
 
 /// Width of a chunk: four `f64`, one AVX register or two SSE2 registers.
 pub const LANES: usize = 4;
