@@ -218,8 +218,10 @@ pub struct Case {
 /// Version of the solver's numerics recorded in every case identity. Bump it with any change
 /// that changes a number a sweep writes (integration, recovery, bridge or vehicle models), so
 /// that a resumed sweep recomputes the rows an older solver wrote instead of mixing them with
-/// new ones.
-pub const NUMERICS_VERSION: u32 = 1;
+/// new ones. The test `numerics_pin` holds the bits of one crossing with the version: a change
+/// that moves one fails it until the version is raised and the new bits pinned. Version 2: the
+/// step's fused multiply-adds and its `L D L^T` contact solve (round-off, about 1e-11).
+pub const NUMERICS_VERSION: u32 = 2;
 
 /// Most cases one study may have: the grid is held in memory (a million cases take about
 /// 360 MB and 9 s to build and validate), and a sweep keeps a few more copies of each case's

@@ -12,6 +12,7 @@ mod fast_vs_dense;
 mod history;
 mod load_sharing;
 mod lockstep;
+mod numerics_pin;
 mod scenario;
 mod sections;
 mod sprung_mass;
