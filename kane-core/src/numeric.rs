@@ -100,6 +100,12 @@ impl LinearVehicle {
 
     /// Check sizes, finiteness, and that `M` is positive definite and `K` is not singular.
     pub fn validate(&self) -> Result<(), NumericError> {
+        self.checked_modes().map(|_| ())
+    }
+
+    /// [`LinearVehicle::validate`], returning the [`LinearVehicle::modes`] the check solves for,
+    /// for a caller that needs them too (the eigenproblem is solved once).
+    pub fn checked_modes(&self) -> Result<Modes, NumericError> {
         let n = self.ndof();
         for (name, m) in [
             ("mass", &self.mass),
@@ -131,7 +137,7 @@ impl LinearVehicle {
                 });
             }
         }
-        self.modes().map(|_| ())
+        self.modes()
     }
 
     /// Solve the generalized symmetric eigenproblem `K phi = omega^2 M phi`.

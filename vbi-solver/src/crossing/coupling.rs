@@ -122,9 +122,10 @@ pub struct CoupledSystem {
     vehicle_fmax: f64,
 }
 
-/// Check the tyres of `vehicle` (its index in the traffic, for messages).
-fn check_tyres(vehicle: &LinearVehicle) -> Result<(), CouplingError> {
-    vehicle.validate()?;
+/// Check `vehicle` and its tyres; its natural frequencies, Hz, ascending, from the
+/// eigenproblem the check solves.
+fn check_tyres(vehicle: &LinearVehicle) -> Result<Vec<f64>, CouplingError> {
+    let modes = vehicle.checked_modes()?;
     if vehicle.tyres.is_empty() {
         return Err(CouplingError::NoTyres);
     }
@@ -154,7 +155,7 @@ fn check_tyres(vehicle: &LinearVehicle) -> Result<(), CouplingError> {
             return Err(bad("coupling", "must be finite"));
         }
     }
-    Ok(())
+    Ok(modes.frequencies_hz)
 }
 
 impl CoupledSystem {
@@ -166,7 +167,7 @@ impl CoupledSystem {
         profile: RoadProfile,
         speed: f64,
     ) -> Result<CoupledSystem, CouplingError> {
-        check_tyres(&vehicle)?;
+        // The vehicle and its tyres are checked by `with_traffic`, before anything else.
         if !(speed.is_finite() && speed > 0.0) {
             return Err(CouplingError::Speed(speed));
         }
@@ -204,13 +205,8 @@ impl CoupledSystem {
         let (mut dof, mut tyre) = (0, 0);
         let mut vehicle_fmax = 0.0f64;
         for (k, (v, m)) in vehicles.iter().enumerate() {
-            check_tyres(v)?;
-            let modes = v.modes().ok();
-            vehicle_fmax = vehicle_fmax.max(
-                modes
-                    .as_ref()
-                    .map_or(0.0, |m| m.frequencies_hz.last().copied().unwrap_or(0.0)),
-            );
+            let freqs = check_tyres(v)?;
+            vehicle_fmax = vehicle_fmax.max(freqs.last().copied().unwrap_or(0.0));
             let bad = |field, reason: &str| CouplingError::Motion {
                 vehicle: k + 1,
                 field,
@@ -244,10 +240,7 @@ impl CoupledSystem {
                 Some(t) => t,
                 None => {
                     let stop = m.stop_time().unwrap_or(0.0);
-                    let fv = modes
-                        .as_ref()
-                        .and_then(|s| s.frequencies_hz.first().copied())
-                        .unwrap_or(f64::INFINITY);
+                    let fv = freqs.first().copied().unwrap_or(f64::INFINITY);
                     stop + SETTLE_PERIODS / bridge_f1.min(fv)
                 }
             };
