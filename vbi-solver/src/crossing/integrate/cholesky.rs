@@ -71,44 +71,41 @@ fn solve_fixed<const N: usize>(a: &[f64], stride: usize, b: &mut [f64]) -> bool 
     true
 }
 
-/// [`solve`] for any size: the operations of [`solve_fixed`], `L` in `a`'s lower triangle and
-/// the unscaled factor in a copy.
+/// [`solve`] for any size, in place and without allocating: the operations of
+/// [`solve_fixed`], with `L_ij` in `a`'s lower triangle, the unscaled `L_ij d_j` in its upper
+/// one (at `[j][i]`) and `1 / d_j` on its diagonal.
 fn solve_any(a: &mut [f64], stride: usize, b: &mut [f64], n: usize) -> bool {
-    let mut c = vec![0.0; n * n];
-    let mut rd = vec![0.0; n];
-    for i in 0..n {
-        c[i * n..i * n + i + 1].copy_from_slice(&a[i * stride..i * stride + i + 1]);
-    }
+    let at = |i: usize, j: usize| i * stride + j;
     for j in 0..n {
-        let mut d = c[j * n + j];
+        let mut d = a[at(j, j)];
         for k in 0..j {
-            d -= c[j * n + k] * a[j * stride + k];
+            d -= a[at(k, j)] * a[at(j, k)];
         }
         if d.is_nan() || d <= 0.0 {
             return false;
         }
         let r = 1.0 / d;
-        rd[j] = r;
+        a[at(j, j)] = r;
         for i in j + 1..n {
-            let mut s = c[i * n + j];
+            let mut s = a[at(i, j)];
             for k in 0..j {
-                s -= c[i * n + k] * a[j * stride + k];
+                s -= a[at(k, i)] * a[at(j, k)];
             }
-            c[i * n + j] = s;
-            a[i * stride + j] = s * r;
+            a[at(j, i)] = s;
+            a[at(i, j)] = s * r;
         }
     }
     for i in 0..n {
         for k in 0..i {
-            b[i] -= a[i * stride + k] * b[k];
+            b[i] -= a[at(i, k)] * b[k];
         }
     }
-    for (x, r) in b.iter_mut().zip(&rd) {
-        *x *= r;
+    for i in 0..n {
+        b[i] *= a[at(i, i)];
     }
     for i in (0..n).rev() {
         for k in i + 1..n {
-            b[i] -= a[k * stride + i] * b[k];
+            b[i] -= a[at(k, i)] * b[k];
         }
     }
     true
