@@ -1,16 +1,16 @@
 //! Cholesky solve of the small SPD contact system of the `FastStepper` step.
 //!
-//! The dense solves factor `A = L D L^T` with unit `L`: the step's latency chain is the
-//! factorization, column after column, and this form has no square root on it and one
-//! division a column. The envelope solve (several vehicles) keeps `L L^T`.
+//! Up to 16 unknowns (every real vehicle's tyres) the solve factors `A = L D L^T` with unit
+//! `L`: the step's latency chain is the factorization, column after column, and this form has
+//! no square root on it and one division a column. Larger systems and the envelope solve
+//! (several vehicles) keep `L L^T`, whose rows stay contiguous in place.
 
-/// Solve the small SPD system `A x = b` as `L D L^T`: `A` is `n x n`, row-major with rows
+/// Solve the small SPD system `A x = b`: `A` is `n x n`, row-major with rows
 /// `stride` apart, and only its lower triangle is read; `b` is overwritten with `x` and `A`'s
 /// contents are unspecified afterwards. Returns false when `A` is not positive definite (a
-/// pivot `d_j` that is not positive, or NaN).
-/// Sizes up to 16 (the tyre counts of real vehicles) run a copy monomorphized for their size,
-/// on fixed-size arrays whose loops have constant bounds; larger ones a general loop with the
-/// same operations in the same order.
+/// pivot that is not positive, or NaN).
+/// Sizes up to 16 (the tyre counts of real vehicles) run an `L D L^T` monomorphized for their
+/// size, on fixed-size arrays whose loops have constant bounds; larger ones a general `L L^T`.
 pub fn solve(a: &mut [f64], stride: usize, b: &mut [f64], n: usize) -> bool {
     macro_rules! by_size {
         ($($k:literal)*) => {
@@ -71,41 +71,38 @@ fn solve_fixed<const N: usize>(a: &[f64], stride: usize, b: &mut [f64]) -> bool 
     true
 }
 
-/// [`solve`] for any size, in place and without allocating: the operations of
-/// [`solve_fixed`], with `L_ij` in `a`'s lower triangle, the unscaled `L_ij d_j` in its upper
-/// one (at `[j][i]`) and `1 / d_j` on its diagonal.
+/// [`solve`] for any size, in place, as `L L^T`: every inner loop runs over a contiguous row
+/// (the back substitution in column-oriented form). An in-place `L D L^T` needs one of its two
+/// factors by columns, and measured slower on 18 tyres than this (the B-double with roll:
+/// 52-55 ms against 44 ms for its crossing).
 fn solve_any(a: &mut [f64], stride: usize, b: &mut [f64], n: usize) -> bool {
-    let at = |i: usize, j: usize| i * stride + j;
+    let serial_dot = |x: &[f64], y: &[f64]| -> f64 { x.iter().zip(y).map(|(x, y)| x * y).sum() };
     for j in 0..n {
-        let mut d = a[at(j, j)];
-        for k in 0..j {
-            d -= a[at(k, j)] * a[at(j, k)];
-        }
+        let (head, tail) = a.split_at_mut((j + 1) * stride);
+        let (lj, ajj) = head[j * stride..j * stride + j + 1].split_at_mut(j);
+        let d = ajj[0] - serial_dot(lj, lj);
         if d.is_nan() || d <= 0.0 {
             return false;
         }
-        let r = 1.0 / d;
-        a[at(j, j)] = r;
-        for i in j + 1..n {
-            let mut s = a[at(i, j)];
-            for k in 0..j {
-                s -= a[at(k, i)] * a[at(j, k)];
-            }
-            a[at(j, i)] = s;
-            a[at(i, j)] = s * r;
+        // Keep the reciprocal of the pivot on the diagonal: one division per column.
+        let rd = 1.0 / d.sqrt();
+        ajj[0] = rd;
+        for ri in tail.chunks_mut(stride).take(n - j - 1) {
+            ri[j] = (ri[j] - serial_dot(&ri[..j], lj)) * rd;
         }
     }
+    // L y = b.
     for i in 0..n {
-        for k in 0..i {
-            b[i] -= a[at(i, k)] * b[k];
-        }
+        let ri = &a[i * stride..i * stride + i + 1];
+        b[i] = (b[i] - serial_dot(&ri[..i], &b[..i])) * ri[i];
     }
-    for i in 0..n {
-        b[i] *= a[at(i, i)];
-    }
+    // L^T x = y, column by column: x_i = y_i / L_ii, then y_k -= L_ik x_i for k < i.
     for i in (0..n).rev() {
-        for k in i + 1..n {
-            b[i] -= a[at(k, i)] * b[k];
+        let ri = &a[i * stride..i * stride + i + 1];
+        let xi = b[i] * ri[i];
+        b[i] = xi;
+        for (bk, l) in b[..i].iter_mut().zip(&ri[..i]) {
+            *bk -= l * xi;
         }
     }
     true
