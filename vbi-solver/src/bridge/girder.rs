@@ -22,7 +22,7 @@ use std::sync::{Arc, OnceLock};
 use faer::linalg::solvers::Solve;
 use faer::{Mat, Side};
 
-use crate::bridge::block::{NodeIndex, SampledModes, locate};
+use crate::bridge::block::{NodeIndex, SampledModes};
 use crate::bridge::span::Span;
 
 /// Why a girder's modes cannot be computed.
@@ -366,6 +366,7 @@ impl Girder {
                 nodes: self.nodes.clone(),
             }),
             sections: (0..self.nodes.len()).map(|_| OnceLock::new()).collect(),
+            index: Arc::new(NodeIndex::new(&self.nodes)),
         })
     }
 
@@ -415,6 +416,9 @@ pub struct GirderStatics {
     /// midspan's twice (recovery and static peaks), and every crossing of a kept model for
     /// the same again. Computed deterministically, so a kept section is the fresh one.
     sections: Arc<[OnceLock<Arc<SectionLines>>]>,
+    /// The nodes' index, one for the girder: its reactions and every section's lines are
+    /// evaluated at thousands of load positions.
+    index: Arc<NodeIndex>,
 }
 
 /// The influence lines of one section of a girder: moment and downward deflection at `x` per
@@ -433,8 +437,8 @@ pub struct SectionLines {
     shear: (Vec<f64>, Vec<f64>),
     /// Downward deflection at `x`: values and slopes at the nodes.
     deflection: (Vec<f64>, Vec<f64>),
-    /// The nodes' index: the lines are evaluated at thousands of load positions.
-    index: NodeIndex,
+    /// The girder's index of the nodes (shared by its sections).
+    index: Arc<NodeIndex>,
 }
 
 impl GirderStatics {
@@ -485,7 +489,7 @@ impl GirderStatics {
                 (0..nn).map(|n| get(2 * n)).collect(),
                 (0..nn).map(|n| get(2 * n + 1)).collect(),
             ),
-            index: NodeIndex::new(&self.nodes),
+            index: self.index.clone(),
         }
     }
 
@@ -495,11 +499,16 @@ impl GirderStatics {
             return 0.0;
         }
         let (w, sl) = &self.reactions[s];
-        locate(&self.nodes, a).eval(w, sl)
+        self.index.locate(a).eval(w, sl)
     }
 }
 
 impl SectionLines {
+    /// The index of the nodes, the girder's.
+    pub(crate) fn index(&self) -> &Arc<NodeIndex> {
+        &self.index
+    }
+
     /// The moment line without its `max(x - a, 0)` term at the nodes: values and slopes.
     pub(crate) fn moment_nodes(&self) -> (&[f64], &[f64]) {
         (&self.moment.0, &self.moment.1)

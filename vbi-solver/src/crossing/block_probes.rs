@@ -14,6 +14,8 @@
 // Numeric kernels index parallel arrays with one loop variable.
 #![allow(clippy::needless_range_loop)]
 
+use std::sync::Arc;
+
 use crate::bridge::block::NodeIndex;
 use crate::bridge::girder::SectionLines;
 use crate::crossing::history::Midspan;
@@ -40,7 +42,7 @@ pub(crate) struct SpanProbe<'a> {
 /// Influence lines of the block's midspans at the mesh nodes, node-major across the spans.
 #[derive(Clone, Debug)]
 struct NodeLines {
-    index: NodeIndex,
+    index: Arc<NodeIndex>,
     /// Each span's section, m from the block's start (padding lanes: 0).
     x: Vec<f64>,
     /// Moment lines (without the `max(x - a, 0)` term) and deflection lines: values and
@@ -98,7 +100,7 @@ impl BlockProbes {
         let lines = spans[0].1.lines.map(|first| {
             let nn = first.nodes.len();
             let mut l = NodeLines {
-                index: NodeIndex::new(&first.nodes),
+                index: first.index().clone(),
                 x: vec![0.0; width],
                 mv: vec![0.0; nn * width],
                 ms: vec![0.0; nn * width],
