@@ -23,6 +23,7 @@ use faer::linalg::solvers::Solve;
 use faer::{Mat, Side};
 
 use crate::bridge::block::{NodeIndex, SampledModes};
+use crate::bridge::recent::{Recent, enabled};
 use crate::bridge::span::Span;
 
 /// Why a girder's modes cannot be computed.
@@ -367,6 +368,7 @@ impl Girder {
             }),
             sections: (0..self.nodes.len()).map(|_| OnceLock::new()).collect(),
             index: Arc::new(NodeIndex::new(&self.nodes)),
+            peaks: Arc::default(),
         })
     }
 
@@ -419,6 +421,28 @@ pub struct GirderStatics {
     /// The nodes' index, one for the girder: its reactions and every section's lines are
     /// evaluated at thousands of load positions.
     index: Arc<NodeIndex>,
+    /// Static peaks of its sections under the vehicles that crossed it ([`GirderStatics::peaks`]).
+    peaks: Arc<KeptPeaks>,
+}
+
+/// Static peaks kept with a girder's lines: a study crosses one bridge with one vehicle at every
+/// speed, hog and road, and a crossing's static peaks (a scan of the lines at 4,000 positions
+/// per span) do not depend on any of them.
+struct KeptPeaks(std::sync::Mutex<Recent<(f64, f64)>>);
+
+impl Default for KeptPeaks {
+    fn default() -> Self {
+        KeptPeaks(std::sync::Mutex::new(Recent::new(KEPT_PEAKS, KEPT_PEAKS)))
+    }
+}
+
+/// Static peaks a girder keeps: its sections times the vehicles of a study, several times over.
+const KEPT_PEAKS: usize = 256;
+
+impl std::fmt::Debug for KeptPeaks {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("KeptPeaks")
+    }
 }
 
 /// The influence lines of one section of a girder: moment and downward deflection at `x` per
@@ -448,6 +472,31 @@ impl GirderStatics {
         self.sections[node]
             .get_or_init(|| Arc::new(self.new_section(node)))
             .clone()
+    }
+
+    /// The static peaks (moment, deflection) that `compute` gives for `key`, kept for the next
+    /// call with the same key: `key` must hold the bits of every input of `compute` besides
+    /// these lines (the section, the loads and their positions, the reach of the run), so that
+    /// what is kept is what `compute` would give again. With keeping off
+    /// ([`crate::bridge::recent::set_enabled`]) every call computes.
+    pub fn peaks(&self, key: Vec<u64>, compute: impl FnOnce() -> (f64, f64)) -> (f64, f64) {
+        if !enabled() {
+            return compute();
+        }
+        let kept = || self.peaks.0.lock().unwrap_or_else(|p| p.into_inner());
+        if let Some(p) = kept().find(&key) {
+            return *p;
+        }
+        // Computed outside the lock: two threads asking at once compute the same value.
+        let p = compute();
+        kept().keep(key, Arc::new(p), 1);
+        p
+    }
+
+    /// Static peaks kept ([`GirderStatics::peaks`]).
+    #[cfg(test)]
+    pub(crate) fn kept_peaks(&self) -> usize {
+        self.peaks.0.lock().unwrap_or_else(|p| p.into_inner()).len()
     }
 
     /// [`GirderStatics::section`], computed.

@@ -436,38 +436,30 @@ pub fn static_peaks(sys: &CoupledSystem, k: usize, method: StaticMethod) -> (f64
     }
     let exact = method == StaticMethod::Exact && blk.sine_model().is_some();
     let lines = (&*mi, &*di);
-    if sys.traffic.len() == 1 {
-        one_vehicle_peaks(sys, blk.start, lb, &breaks, lines, exact)
-    } else {
-        traffic_peaks(sys, blk.start, lb, &breaks, lines, exact)
+    if sys.traffic.len() != 1 {
+        return traffic_peaks(sys, blk.start, lb, &breaks, lines, exact);
+    }
+    let peaks = || one_vehicle_peaks(sys, blk.start, lb, &breaks, lines, exact);
+    match (&blk.shape, method, &via.statics) {
+        // A girder's exact lines: their scan is the costly one, and the girder's other crossings
+        // with this vehicle (other speeds, hogs, roads) ask for the same peaks again.
+        (BlockShape::Sampled(_), StaticMethod::Exact, Statics::Girder(g)) => {
+            let mut key = vec![node_at(&g.nodes, x) as u64, u64::from(exact)];
+            key.extend(one_vehicle_key(sys, blk.start, lb, &breaks));
+            g.peaks(key, peaks)
+        }
+        _ => peaks(),
     }
 }
 
-/// A section's static influence line at a position along its block and a lateral position.
-type InfluenceLine = dyn Fn(f64, f64) -> f64;
-
-/// [`static_peaks`] of one vehicle: the largest static response over the positions `X` of its
-/// front axle (relative to the block's start) that it reaches over the run. Tyre `i` stands at
-/// `X - offset_i` driving forward, `X + offset_i` backward.
-fn one_vehicle_peaks(
-    sys: &CoupledSystem,
-    block_start: f64,
-    lb: f64,
-    breaks: &[f64],
-    (mi, di): (&InfluenceLine, &InfluenceLine),
-    exact: bool,
-) -> (f64, f64) {
-    let tyres = &sys.vehicle.tyres;
+/// The front positions, relative to the block's start, that one vehicle reaches over its run:
+/// unbounded on the side it comes from when it starts before the block, and on the side it
+/// leaves by unless it stops.
+fn one_vehicle_reach(sys: &CoupledSystem, block_start: f64, lb: f64) -> (f64, f64) {
     let m = &sys.traffic.members[0];
-    let sign = match m.motion.direction {
-        Direction::Forward => 1.0,
-        Direction::Backward => -1.0,
-    };
-    // The front positions it reaches: unbounded on the side it comes from when it starts
-    // before the block, and on the side it leaves by unless it stops.
     let (x0, x1) = (m.motion.front(0.0), m.motion.front(m.end_time));
     let stops = m.motion.stop_time().is_some_and(|t| t < m.end_time);
-    let (r0, r1) = match m.motion.direction {
+    match m.motion.direction {
         Direction::Forward => (
             if x0 <= block_start {
                 f64::NEG_INFINITY
@@ -492,7 +484,57 @@ fn one_vehicle_peaks(
                 x0 - block_start
             },
         ),
+    }
+}
+
+/// The bits of every input of [`one_vehicle_peaks`] but its lines: the block's length and
+/// breakpoints, the reach of the run ([`one_vehicle_reach`]: a crossing that enters and
+/// leaves the block has the same reach at every speed), the vehicle's length and direction,
+/// and each tyre's static load, offset and lateral position.
+fn one_vehicle_key(sys: &CoupledSystem, block_start: f64, lb: f64, breaks: &[f64]) -> Vec<u64> {
+    let m = &sys.traffic.members[0];
+    let (r0, r1) = one_vehicle_reach(sys, block_start, lb);
+    let forward = matches!(m.motion.direction, Direction::Forward);
+    let mut key = vec![
+        lb.to_bits(),
+        breaks.len() as u64,
+        r0.to_bits(),
+        r1.to_bits(),
+        m.length.to_bits(),
+        u64::from(forward),
+    ];
+    key.extend(breaks.iter().map(|b| b.to_bits()));
+    for (i, c) in sys.vehicle.tyres.iter().enumerate() {
+        key.extend([
+            c.static_load_n.to_bits(),
+            c.offset_m.to_bits(),
+            sys.tyre_lateral(i).to_bits(),
+        ]);
+    }
+    key
+}
+
+/// A section's static influence line at a position along its block and a lateral position.
+type InfluenceLine = dyn Fn(f64, f64) -> f64;
+
+/// [`static_peaks`] of one vehicle: the largest static response over the positions `X` of its
+/// front axle (relative to the block's start) that it reaches over the run. Tyre `i` stands at
+/// `X - offset_i` driving forward, `X + offset_i` backward.
+fn one_vehicle_peaks(
+    sys: &CoupledSystem,
+    block_start: f64,
+    lb: f64,
+    breaks: &[f64],
+    (mi, di): (&InfluenceLine, &InfluenceLine),
+    exact: bool,
+) -> (f64, f64) {
+    let tyres = &sys.vehicle.tyres;
+    let m = &sys.traffic.members[0];
+    let sign = match m.motion.direction {
+        Direction::Forward => 1.0,
+        Direction::Backward => -1.0,
     };
+    let (r0, r1) = one_vehicle_reach(sys, block_start, lb);
     let total = |f: &dyn Fn(f64, f64) -> f64, x: f64| -> f64 {
         tyres
             .iter()
@@ -1245,4 +1287,69 @@ fn drive<S: Stepper + ?Sized>(
         None => span_statics(sys, static_method),
     };
     Ok(rec.finish(&statics, dt, steps, Some(stepper.state().tyre_air_time)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::bridge::girder_cache::clear_thread;
+    use crate::bridge::profile::IsoClass;
+    use crate::crossing::scenario::{BridgeModel, Scenario};
+
+    /// A continuous girder's static peaks under a vehicle are kept with its lines, and the
+    /// girder's next crossing with that vehicle at another speed, hog and road takes them
+    /// (they do not depend on those); they are the peaks of a model built afresh, to the bit,
+    /// and another vehicle computes its own.
+    #[test]
+    fn a_girders_static_peaks_are_kept_across_its_crossings() {
+        // The second case also starts before the girder: the run's reach is the same.
+        let case = |vehicle: &str, speed_kmh: f64, hog_mm: f64, road: Option<IsoClass>| Scenario {
+            vehicle: vehicle.into(),
+            spans: 3,
+            span_length_m: 24.0,
+            modes: 3,
+            speed_kmh,
+            hog_mm: Some(hog_mm),
+            roughness: road,
+            approach_m: if road.is_some() { 3.0 } else { 0.0 },
+            bridge: BridgeModel::Continuous,
+            ..Default::default()
+        };
+        let statics = |sys: &CoupledSystem| match &sys.viaduct.statics {
+            Statics::Girder(g) => g.clone(),
+            _ => panic!("a continuous girder has its statics"),
+        };
+        let bits = |p: &[(f64, f64)]| -> Vec<[u64; 2]> {
+            p.iter().map(|(m, d)| [m.to_bits(), d.to_bits()]).collect()
+        };
+        clear_thread();
+        let slow = case("sa5", 60.0, 0.0, None).system().unwrap();
+        let g = statics(&slow);
+        let first = span_statics(&slow, StaticMethod::Exact);
+        assert_eq!(g.kept_peaks(), 3, "one per span");
+        let other = case("sa5", 97.0, 50.0, Some(IsoClass::C)).system().unwrap();
+        assert!(
+            Arc::ptr_eq(&statics(&other), &g),
+            "the girder's model is kept"
+        );
+        let kept = span_statics(&other, StaticMethod::Exact);
+        assert_eq!(g.kept_peaks(), 3, "taken, not computed again");
+        assert_eq!(bits(&kept), bits(&first));
+        clear_thread();
+        let fresh = case("sa5", 97.0, 50.0, Some(IsoClass::C)).system().unwrap();
+        assert!(!Arc::ptr_eq(&statics(&fresh), &g));
+        assert_eq!(
+            bits(&span_statics(&fresh, StaticMethod::Exact)),
+            bits(&kept)
+        );
+        let heavier = case("b-double", 60.0, 0.0, None).system().unwrap();
+        let g2 = statics(&heavier);
+        let b = span_statics(&heavier, StaticMethod::Exact);
+        assert_eq!(
+            g2.kept_peaks(),
+            6,
+            "a vehicle's own peaks beside the first one's"
+        );
+        assert_ne!(bits(&b), bits(&kept), "the B-double's peaks are its own");
+    }
 }

@@ -574,20 +574,24 @@ fn bench_stock_samples_a_stock_study_and_projects_it() {
         })
         .collect();
     // Each study projected twice: every crossing building its girder's model, and the models
-    // kept for the 183 crossings of a bridge.
+    // kept for the 183 crossings of a bridge (and a girder's static peaks for the 61 of each
+    // vehicle).
     assert_eq!(projected.len(), 4, "{text}");
     for (line, count, how) in [
         (0, "366", "each crossing builds its model"),
-        (1, "366", "models kept"),
+        (1, "366", "models and static peaks kept"),
         (2, "1830000", "each crossing builds its model"),
-        (3, "1830000", "models kept"),
+        (3, "1830000", "models and static peaks kept"),
     ] {
         let l = projected[line];
         assert!(l.split_whitespace().any(|w| w == count), "{l}");
         assert!(l.contains(how), "{l}");
     }
     assert!(
-        text.contains("with each girder's model kept for the 183 crossings of its bridge"),
+        text.contains(
+            "with each girder's model kept for the 183 crossings of its bridge and its static \
+             peaks for the 61 of each vehicle"
+        ),
         "{text}"
     );
     let _ = std::fs::remove_dir_all(&tmp);

@@ -11,7 +11,9 @@
 //! model built afresh (what every crossing paid before the sweep kept them), then with the
 //! model kept from that build ([`vbi_solver::bridge::girder_cache`]), as every crossing of a
 //! bridge but its first finds it in a sweep. The two give both projections, with the model
-//! counted once per bridge in the second.
+//! counted once per bridge in the second. A continuous girder's static peaks are timed apart
+//! too (computed before the crossing, which then finds them kept with the girder's lines): a
+//! sweep computes them once per bridge and vehicle, for all its speeds.
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -19,7 +21,7 @@ use std::time::Instant;
 
 use rayon::prelude::*;
 use vbi_solver::bridge::girder_cache;
-use vbi_solver::crossing::response::cross;
+use vbi_solver::crossing::response::{cross, span_statics};
 use vbi_solver::crossing::scenario::{BridgeModel, Scenario};
 use vbi_solver::study::stock::generate::{Draws, SPAN_LENGTH_M, SPANS, generate};
 use vbi_solver::study::stock::{read_stock, stock_csv};
@@ -60,6 +62,10 @@ struct Timed {
     setup_s: f64,
     /// The same with the model kept from that build.
     kept_setup_s: f64,
+    /// A continuous girder's static peaks (zero for simple spans: their crossing computes its
+    /// own, by closed forms).
+    statics_s: f64,
+    /// The crossing (a continuous girder's with its static peaks kept).
     integrate_s: f64,
     /// Wall time on its thread.
     wall_s: f64,
@@ -69,13 +75,17 @@ struct Timed {
 impl Timed {
     /// The crossing with its girder's model built afresh.
     fn seconds(&self) -> f64 {
-        self.setup_s + self.integrate_s
+        self.setup_s + self.statics_s + self.integrate_s
     }
 
-    /// The crossing with its girder's model kept, and the model's build shared by the
-    /// `per_bridge` crossings of its bridge.
+    /// The crossing with its girder's model kept, the model's build shared by the
+    /// `per_bridge` crossings of its bridge and its static peaks by those of its vehicle.
     fn kept_seconds(&self, per_bridge: f64) -> f64 {
-        self.kept_setup_s + self.integrate_s + (self.setup_s - self.kept_setup_s) / per_bridge
+        let per_vehicle = per_bridge / VEHICLES.len() as f64;
+        self.kept_setup_s
+            + self.integrate_s
+            + (self.setup_s - self.kept_setup_s) / per_bridge
+            + self.statics_s / per_vehicle
     }
 }
 
@@ -226,19 +236,25 @@ pub(crate) fn run(b: StockBench, out: &mut impl Write) -> Result<(), CliError> {
                 let sys = s.clone().system_with(v.clone())?;
                 let (w2, c2) = (w0.elapsed().as_secs_f64(), thread_cpu_seconds());
                 drop(afresh);
-                let c = cross(&sys, &s.options(false))?;
+                let continuous = s.bridge == BridgeModel::Continuous;
+                if continuous {
+                    span_statics(&sys, s.static_method);
+                }
                 let (w3, c3) = (w0.elapsed().as_secs_f64(), thread_cpu_seconds());
-                let (setup_s, kept_setup_s, integrate_s) = match (c0, c1, c2, c3) {
-                    (Some(a), Some(b), Some(c), Some(d)) => (b - a, c - b, d - c),
-                    _ => (w1, w2 - w1, w3 - w2),
+                let c = cross(&sys, &s.options(false))?;
+                let (w4, c4) = (w0.elapsed().as_secs_f64(), thread_cpu_seconds());
+                let (setup_s, kept_setup_s, statics_s, integrate_s) = match (c0, c1, c2, c3, c4) {
+                    (Some(a), Some(b), Some(c), Some(d), Some(e)) => (b - a, c - b, d - c, e - d),
+                    _ => (w1, w2 - w1, w3 - w2, w4 - w3),
                 };
                 Ok(Timed {
                     spans: s.lengths().len(),
-                    continuous: s.bridge == BridgeModel::Continuous,
+                    continuous,
                     setup_s,
                     kept_setup_s,
+                    statics_s,
                     integrate_s,
-                    wall_s: w3,
+                    wall_s: w4,
                     steps: c.steps,
                 })
             })
@@ -312,6 +328,7 @@ impl Sample {
         sorted.sort_by(f64::total_cmp);
         let setup: f64 = timed.iter().map(|t| t.setup_s).sum::<f64>() / n;
         let kept_setup: f64 = timed.iter().map(|t| t.kept_setup_s).sum::<f64>() / n;
+        let statics: f64 = timed.iter().map(|t| t.statics_s).sum::<f64>() / n;
         // Each bridge is crossed by the same grid of vehicles and speeds.
         let per_bridge = crossings as f64 / bridges as f64;
         let kept_busy: f64 = timed.iter().map(|t| t.kept_seconds(per_bridge)).sum();
@@ -333,6 +350,7 @@ impl Sample {
              time per crossing              {:>10.2} ms mean (standard error {:.1} %), {:.2} ms median\n    \
              coupled system (modes, road) {:>10.2} ms\n    \
                of which the girder models {:>10.2} ms\n    \
+             girders' static peaks        {:>10.2} ms\n    \
              integration                  {:>10.2} ms",
             n / busy,
             steps as f64 / busy,
@@ -341,14 +359,16 @@ impl Sample {
             sorted[sorted.len() / 2] * 1e3,
             setup * 1e3,
             (setup - kept_setup) * 1e3,
-            (mean - setup) * 1e3
+            statics * 1e3,
+            (mean - setup - statics) * 1e3
         )?;
         writeln!(
             out,
-            "with each girder's model kept for the {per_bridge:.0} crossings of its bridge (built \
-             once, as a sweep does):\n  \
+            "with each girder's model kept for the {per_bridge:.0} crossings of its bridge and its \
+             static peaks for the {:.0} of each vehicle (computed once, as a sweep does):\n  \
              crossings per second per core  {:>10.2}\n  \
              time per crossing              {:>10.2} ms mean ({:.2} x the crossing building its own)",
+            per_bridge / VEHICLES.len() as f64,
             n / kept_busy,
             kept_mean * 1e3,
             kept_mean / mean,
@@ -475,7 +495,7 @@ impl Sample {
         ] {
             for (how, time) in [
                 ("each crossing builds its model", mean),
-                ("models kept", kept_mean),
+                ("models and static peaks kept", kept_mean),
             ] {
                 write!(out, "{:<64} {count:>10.0}", format!("{name}, {how}"))?;
                 for c in CORES {
