@@ -676,10 +676,19 @@ fn sampled_series(
     (herm, lat): (&[Hermite], &[f64]),
 ) {
     let m = modes.modes;
-    let width = lanes.len();
+    // The tyres' lanes are written below, mode by mode; only the group's other lanes of its
+    // chunks (padding, or tyres of a neighbouring group) need zeros. Those are a few lanes at
+    // either end, so element by element rather than a `fill` (a library call) per mode.
+    let (head, tail, width) = (
+        tyres.start - lanes.start,
+        tyres.end - lanes.start,
+        lanes.len(),
+    );
     for j in 0..scale.len() {
-        phi[j * stride..j * stride + width].fill(0.0);
-        psi[j * stride..j * stride + width].fill(0.0);
+        for l in (0..head).chain(tail..width) {
+            phi[j * stride + l] = 0.0;
+            psi[j * stride + l] = 0.0;
+        }
     }
     if modes.tracks.len() >= 2 {
         // Between the two wheel tracks around the tyre, linearly.
