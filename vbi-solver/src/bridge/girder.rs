@@ -479,7 +479,7 @@ impl GirderStatics {
     /// these lines (the section, the loads and their positions, the reach of the run), so that
     /// what is kept is what `compute` would give again. With keeping off
     /// ([`crate::bridge::recent::set_enabled`]) every call computes.
-    pub fn peaks(&self, key: Vec<u64>, compute: impl FnOnce() -> (f64, f64)) -> (f64, f64) {
+    pub(crate) fn peaks(&self, key: Vec<u64>, compute: impl FnOnce() -> (f64, f64)) -> (f64, f64) {
         if !enabled() {
             return compute();
         }

@@ -444,8 +444,8 @@ pub fn static_peaks(sys: &CoupledSystem, k: usize, method: StaticMethod) -> (f64
         // A girder's exact lines: their scan is the costly one, and the girder's other crossings
         // with this vehicle (other speeds, hogs, roads) ask for the same peaks again.
         (BlockShape::Sampled(_), StaticMethod::Exact, Statics::Girder(g)) => {
-            let mut key = vec![node_at(&g.nodes, x) as u64, u64::from(exact)];
-            key.extend(one_vehicle_key(sys, blk.start, lb, &breaks));
+            let mut key = vec![node_at(&g.nodes, x) as u64];
+            key.extend(one_vehicle_key(sys, blk.start, lb, &breaks, exact));
             g.peaks(key, peaks)
         }
         _ => peaks(),
@@ -490,8 +490,14 @@ fn one_vehicle_reach(sys: &CoupledSystem, block_start: f64, lb: f64) -> (f64, f6
 /// The bits of every input of [`one_vehicle_peaks`] but its lines: the block's length and
 /// breakpoints, the reach of the run ([`one_vehicle_reach`]: a crossing that enters and
 /// leaves the block has the same reach at every speed), the vehicle's length and direction,
-/// and each tyre's static load, offset and lateral position.
-fn one_vehicle_key(sys: &CoupledSystem, block_start: f64, lb: f64, breaks: &[f64]) -> Vec<u64> {
+/// each tyre's static load, offset and lateral position, and whether the breakpoints are exact.
+fn one_vehicle_key(
+    sys: &CoupledSystem,
+    block_start: f64,
+    lb: f64,
+    breaks: &[f64],
+    exact: bool,
+) -> Vec<u64> {
     let m = &sys.traffic.members[0];
     let (r0, r1) = one_vehicle_reach(sys, block_start, lb);
     let forward = matches!(m.motion.direction, Direction::Forward);
@@ -502,6 +508,7 @@ fn one_vehicle_key(sys: &CoupledSystem, block_start: f64, lb: f64, breaks: &[f64
         r1.to_bits(),
         m.length.to_bits(),
         u64::from(forward),
+        u64::from(exact),
     ];
     key.extend(breaks.iter().map(|b| b.to_bits()));
     for (i, c) in sys.vehicle.tyres.iter().enumerate() {

@@ -21,7 +21,7 @@ use std::time::Instant;
 
 use rayon::prelude::*;
 use vbi_solver::bridge::girder_cache;
-use vbi_solver::crossing::response::{cross, span_statics};
+use vbi_solver::crossing::response::{StaticMethod, cross, span_statics};
 use vbi_solver::crossing::scenario::{BridgeModel, Scenario};
 use vbi_solver::study::stock::generate::{Draws, SPAN_LENGTH_M, SPANS, generate};
 use vbi_solver::study::stock::{read_stock, stock_csv};
@@ -62,8 +62,8 @@ struct Timed {
     setup_s: f64,
     /// The same with the model kept from that build.
     kept_setup_s: f64,
-    /// A continuous girder's static peaks (zero for simple spans: their crossing computes its
-    /// own, by closed forms).
+    /// A continuous girder's static peaks by its exact lines, which a sweep keeps (zero
+    /// otherwise: the crossing computes its own, simple spans by closed forms).
     statics_s: f64,
     /// The crossing (a continuous girder's with its static peaks kept).
     integrate_s: f64,
@@ -237,7 +237,8 @@ pub(crate) fn run(b: StockBench, out: &mut impl Write) -> Result<(), CliError> {
                 let (w2, c2) = (w0.elapsed().as_secs_f64(), thread_cpu_seconds());
                 drop(afresh);
                 let continuous = s.bridge == BridgeModel::Continuous;
-                if continuous {
+                // Where the crossing will find them kept (a girder's exact lines).
+                if continuous && s.static_method == StaticMethod::Exact {
                     span_statics(&sys, s.static_method);
                 }
                 let (w3, c3) = (w0.elapsed().as_secs_f64(), thread_cpu_seconds());
