@@ -39,12 +39,37 @@ def _plain(value):
     raise TypeError(f"{type(value).__name__} has no JSON form")
 
 
+def _not_finite(value, path=""):
+    """The place (`field`, `field[2]`, `field.sub`) and value of the first NaN or infinity in
+    a document of dicts, lists, arrays and numbers, or None: JSON has no form for them, and the
+    message should say where the user put one."""
+    if isinstance(value, dict):
+        items = ((f"{path}.{k}" if path else str(k), v) for k, v in value.items())
+    elif isinstance(value, (list, tuple, np.ndarray)):
+        items = ((f"{path}[{i}]", v) for i, v in enumerate(value))
+    else:
+        try:
+            x = float(value)
+        except (TypeError, ValueError):
+            return None
+        return None if np.isfinite(x) else (path, x)
+    for p, v in items:
+        found = _not_finite(v, p)
+        if found:
+            return found
+    return None
+
+
 def _source(value, what):
     """A dict as JSON text, or a path to a RON file: the keywords of the Rust side."""
     if isinstance(value, dict):
         try:
             return {"json": json.dumps(value, allow_nan=False, default=_plain)}
         except (TypeError, ValueError) as e:  # NaN, infinity, a value JSON has no form for
+            found = _not_finite(value)
+            if found:
+                place, x = found
+                raise InputError(f"{what} field `{place}`: must be finite, got {x}") from None
             raise InputError(f"{what}: {e}") from None
     if isinstance(value, (str, os.PathLike)):
         return {"path": os.fspath(value)}

@@ -190,7 +190,9 @@ def test_a_dict_is_refused_as_its_ron_would_be():
         kane_vbi.run({"vehicle": "rigid-2", "spanz": 3})
     with pytest.raises(kane_vbi.InputError, match=r"field `spans`: invalid type"):
         kane_vbi.run({"spans": "three"})
-    with pytest.raises(kane_vbi.InputError, match=r"scenario: Out of range float values"):
+    # JSON has no NaN: the message names the field as the command line's checks do.
+    with pytest.raises(kane_vbi.InputError,
+                       match=r"^scenario field `speed_kmh`: must be finite, got nan$"):
         kane_vbi.run({"vehicle": "rigid-2", "speed_kmh": float("nan")})
     with pytest.raises(kane_vbi.InputError, match=r"static_loads"):
         kane_vbi.vehicle_matrices("rigid-2", static_loads="heavy")
@@ -263,7 +265,8 @@ def test_numpy_values_stand_for_numbers_and_lists():
     assert a == b
     assert b["scenario"]["span_lengths_m"] == [24.0, 30.0] and b["scenario"]["seed"] == 3
     # A NaN inside an array is refused as a NaN in a list is.
-    with pytest.raises(kane_vbi.InputError, match=r"scenario: Out of range float values"):
+    with pytest.raises(kane_vbi.InputError,
+                       match=r"^scenario field `span_lengths_m\[1\]`: must be finite, got nan$"):
         kane_vbi.run({"vehicle": "rigid-2", "span_lengths_m": np.array([28.0, np.nan])})
 
 
