@@ -291,6 +291,81 @@ fn sweeps_resume_are_deterministic_and_shard() {
     let _ = std::fs::remove_dir_all(&d);
 }
 
+/// A summary never outlives the rows it condenses: a sweep or a merge that rewrites a file as
+/// a study of one realization (which has no summary) removes the summary of the study of two
+/// that the file held before, and an interrupted sweep leaves none beside its partial file.
+/// (A defect found by trying it: the old summary stayed, contradicting the new rows.)
+#[test]
+fn a_rewritten_sweep_file_keeps_no_stale_summary() {
+    let d = dir("stale-summary");
+    let two = tiny();
+    let one = Study {
+        realizations: 1,
+        ..tiny()
+    };
+    let a = d.join("a.csv");
+    sweep(&two, &opts(&a, 2), &resolve).unwrap();
+    assert!(summary_path(&a).exists());
+    let mut o = opts(&a, 2);
+    o.discard_stale = true;
+    sweep(&one, &o, &resolve).unwrap();
+    assert!(!summary_path(&a).exists(), "the old summary was left");
+
+    // The same through a merge of the one-realization shards over the two-realization file.
+    sweep(&two, &o, &resolve).unwrap();
+    assert!(summary_path(&a).exists());
+    let p = d.join("p.csv");
+    sweep(&one, &opts(&p, 1), &resolve).unwrap();
+    merge(std::slice::from_ref(&p), &a).unwrap();
+    assert_eq!(read(&a), read(&p));
+    assert!(!summary_path(&a).exists(), "the merge left the old summary");
+
+    // Interrupted: the partial file has no summary beside it.
+    sweep(&two, &o, &resolve).unwrap();
+    assert!(summary_path(&a).exists());
+    let mut cut = opts(&a, 2);
+    (cut.discard_stale, cut.max_groups) = (true, Some(1));
+    let r = sweep(&one, &cut, &resolve).unwrap();
+    assert!(!r.complete);
+    assert!(
+        !summary_path(&a).exists(),
+        "a partial file kept the old summary"
+    );
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+/// A merge takes the output's lock as a sweep does: while a sweep holds the file (here the
+/// lock itself, as `Journal` takes it), the merge is refused and the file left as it is, where
+/// it used to replace the file under the running sweep, whose later rows then went to the
+/// unlinked old file. (A defect found by trying it.)
+#[test]
+fn a_merge_does_not_write_over_a_file_a_sweep_holds() {
+    let d = dir("merge-lock");
+    let st = Study {
+        realizations: 1,
+        ..tiny()
+    };
+    let (p, out) = (d.join("p.csv"), d.join("out.csv"));
+    sweep(&st, &opts(&p, 1), &resolve).unwrap();
+    std::fs::write(&out, "being written\n").unwrap();
+    let held = std::fs::OpenOptions::new()
+        .read(true)
+        .write(true)
+        .open(&out)
+        .unwrap();
+    held.try_lock().unwrap();
+    let e = merge(std::slice::from_ref(&p), &out).unwrap_err();
+    assert!(
+        e.to_string().contains("being written by another sweep"),
+        "{e}"
+    );
+    assert_eq!(read(&out), "being written\n");
+    drop(held);
+    merge(std::slice::from_ref(&p), &out).unwrap();
+    assert_eq!(read(&out), read(&p));
+    let _ = std::fs::remove_dir_all(&d);
+}
+
 /// A sweep over the number of spans goes through one long crossing per cell
 /// (`prefix_viaducts`) and gives the numbers of direct runs, whatever the thread count.
 #[test]

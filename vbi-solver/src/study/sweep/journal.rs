@@ -44,60 +44,121 @@ fn same_file(_: &std::fs::Metadata, _: &std::fs::Metadata) -> bool {
     true
 }
 
+/// Open `path`'s regular file (creating it empty if `create`) and lock it: `None` when it is
+/// missing and not to be created. Refuses a file another program holds, and special files
+/// (see [`files::output_target`]). A file replaced between the open and the lock (a rename
+/// by the writer that held it) is opened again, so the lock is always on what the path names.
+fn lock(path: &Path, create: bool) -> Result<Option<(File, PathBuf)>, SweepError> {
+    let target = files::output_target(path)?;
+    let write_err = |source| FileError::Write {
+        path: path.to_path_buf(),
+        source,
+    };
+    for _ in 0..100 {
+        let file = match std::fs::OpenOptions::new()
+            .read(true)
+            .write(true)
+            .create(create)
+            .truncate(false)
+            .open(&target)
+        {
+            Ok(f) => f,
+            Err(e) if !create && e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
+            Err(e) => return Err(write_err(e).into()),
+        };
+        match file.try_lock() {
+            Ok(()) => {}
+            Err(std::fs::TryLockError::WouldBlock) => {
+                return Err(SweepError::Busy {
+                    path: path.display().to_string(),
+                });
+            }
+            Err(std::fs::TryLockError::Error(e)) => return Err(write_err(e).into()),
+        }
+        // Replaced between our open and our lock: open what the path names now.
+        let here = file.metadata().map_err(write_err)?;
+        match std::fs::metadata(&target) {
+            Ok(now) if same_file(&here, &now) => {}
+            _ => continue,
+        }
+        if !here.is_file() {
+            return Err(FileError::NotRegularOutput {
+                path: path.to_path_buf(),
+                kind: "not a regular file",
+            }
+            .into());
+        }
+        return Ok(Some((file, target)));
+    }
+    Err(write_err(std::io::Error::other(
+        "the file keeps being replaced by another program",
+    ))
+    .into())
+}
+
+/// Write `text` to a new temporary file beside `path`, locked, and rename it over `path`:
+/// the new file is held from the moment it has the name, so a sweep that waited for the old
+/// one's lock finds the path replaced and the new file locked. Returns the new file, open and
+/// locked.
+fn replace_locked(path: &Path, text: &str) -> Result<File, SweepError> {
+    let mut tmp = AtomicFile::create(path)?;
+    let error = |source| -> SweepError {
+        FileError::Write {
+            path: path.to_path_buf(),
+            source,
+        }
+        .into()
+    };
+    tmp.file().try_lock().map_err(|e| match e {
+        std::fs::TryLockError::Error(e) => error(e),
+        std::fs::TryLockError::WouldBlock => error(std::io::Error::other(
+            "a new temporary file is locked by another program",
+        )),
+    })?;
+    tmp.write_all(text.as_bytes()).map_err(|e| tmp.error(e))?;
+    Ok(tmp.commit_keep()?)
+}
+
+/// A sweep file held by a writer that replaces it whole (a merge): its lock, taken as a sweep
+/// takes it, so that a sweep writing the file is refused rather than written over, and none
+/// starts until the new file is in place. A missing file is not created (there is no lock to
+/// take); the new one is locked from the moment it has the name.
+pub(super) struct Held {
+    _lock: Option<File>,
+}
+
+impl Held {
+    /// Hold `path` (see [`Held`]).
+    pub(super) fn take(path: &Path) -> Result<Held, SweepError> {
+        Ok(Held {
+            _lock: lock(path, false)?.map(|(f, _)| f),
+        })
+    }
+
+    /// Replace the file by `text` atomically; the old lock is released only once the new
+    /// file, locked, has the name.
+    pub(super) fn replace(self, path: &Path, text: &str) -> Result<(), SweepError> {
+        let new = replace_locked(path, text)?;
+        drop((self, new));
+        Ok(())
+    }
+}
+
 impl Journal {
     /// Open (creating it empty if missing) and lock `path`, and read what it holds. Refuses
     /// a file another sweep holds, and special files (see [`files::output_target`]).
     pub(super) fn open(path: &Path) -> Result<(Journal, String), SweepError> {
-        let target = files::output_target(path)?;
-        let write_err = |source| FileError::Write {
+        let (file, target) = lock(path, true)?.expect("a created file is there");
+        remove_debris(&target);
+        let text = files::read_text(&target, "sweep file", super::MAX_SWEEP_FILE_BYTES)?;
+        let mut j = Journal {
             path: path.to_path_buf(),
-            source,
+            target,
+            file,
+            len: text.len() as u64,
         };
-        for _ in 0..100 {
-            let file = std::fs::OpenOptions::new()
-                .read(true)
-                .write(true)
-                .create(true)
-                .truncate(false)
-                .open(&target)
-                .map_err(write_err)?;
-            match file.try_lock() {
-                Ok(()) => {}
-                Err(std::fs::TryLockError::WouldBlock) => {
-                    return Err(SweepError::Busy {
-                        path: path.display().to_string(),
-                    });
-                }
-                Err(std::fs::TryLockError::Error(e)) => return Err(write_err(e).into()),
-            }
-            // Replaced between our open and our lock: open what the path names now.
-            let here = file.metadata().map_err(write_err)?;
-            match std::fs::metadata(&target) {
-                Ok(now) if same_file(&here, &now) => {}
-                _ => continue,
-            }
-            if !here.is_file() {
-                return Err(FileError::NotRegularOutput {
-                    path: path.to_path_buf(),
-                    kind: "not a regular file",
-                }
-                .into());
-            }
-            remove_debris(&target);
-            let text = files::read_text(&target, "sweep file", super::MAX_SWEEP_FILE_BYTES)?;
-            let mut j = Journal {
-                path: path.to_path_buf(),
-                target,
-                file,
-                len: text.len() as u64,
-            };
-            j.file.seek(SeekFrom::End(0)).map_err(|e| j.error(e))?;
-            return Ok((j, text));
-        }
-        Err(write_err(std::io::Error::other(
-            "the file keeps being replaced by another program",
-        ))
-        .into())
+        j.file.seek(SeekFrom::End(0)).map_err(|e| j.error(e))?;
+        Ok((j, text))
     }
 
     fn error(&self, source: std::io::Error) -> SweepError {
@@ -110,16 +171,8 @@ impl Journal {
 
     /// Replace the whole file by `text` atomically, keeping the lock (on the new file).
     pub(super) fn replace(&mut self, text: &str) -> Result<(), SweepError> {
-        let mut tmp = AtomicFile::create(&self.path)?;
-        tmp.file().try_lock().map_err(|e| match e {
-            std::fs::TryLockError::Error(e) => self.error(e),
-            std::fs::TryLockError::WouldBlock => self.error(std::io::Error::other(
-                "a new temporary file is locked by another program",
-            )),
-        })?;
-        tmp.write_all(text.as_bytes()).map_err(|e| tmp.error(e))?;
         // The old file (and its lock) is released only once the new one is in place.
-        self.file = tmp.commit_keep()?;
+        self.file = replace_locked(&self.path, text)?;
         self.len = text.len() as u64;
         Ok(())
     }

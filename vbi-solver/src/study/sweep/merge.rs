@@ -4,7 +4,8 @@
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
-use super::summary::{summary, summary_path};
+use super::journal::Held;
+use super::summary::{remove_summary, summary, summary_path};
 use super::table::{
     CASE, CASE_ID, COLUMNS, ERROR, HEADER, RESULTS, SPAN, SPANS, STUDY_CASES, STUDY_ID, SweepTable,
     header_mismatch,
@@ -143,7 +144,10 @@ pub fn merge_with(
     for r in rows.values() {
         text.push_str(r);
     }
-    crate::files::write_atomic(out, text.as_bytes())?;
+    // Held as a sweep holds it: a sweep writing `out` now is refused, not written over.
+    let held = Held::take(out)?;
+    remove_summary(out)?;
+    held.replace(out, &text)?;
     let t = SweepTable::parse(&text);
     let realizations: BTreeSet<&str> = t
         .col("realization")

@@ -517,6 +517,7 @@ pub fn sweep_with_progress(
             rows: state.foreign,
         });
     }
+    summary::remove_summary(&opts.out)?;
     if state.kept != text {
         journal.replace(&state.kept)?;
     }

@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 
 use super::table::SweepTable;
 use crate::crossing::scenario::STEP_CHECK_TOLERANCE;
+use crate::files::{self, FileError};
 
 /// Input columns that identify a Monte Carlo cell (all inputs but realization and seed).
 const CELL_COLUMNS: [&str; 28] = [
@@ -42,6 +43,24 @@ const CELL_COLUMNS: [&str; 28] = [
 /// Path of the Monte Carlo summary next to a sweep file: `X.csv` -> `X.summary.csv`.
 pub fn summary_path(out: &Path) -> PathBuf {
     out.with_extension("summary.csv")
+}
+
+/// Remove the summary beside sweep file `out` if there is one, before a sweep or a merge
+/// changes the file's rows: the summary describes the rows as they were, and is written again
+/// only once the new ones are whole (a study of one realization, an interrupted run or an
+/// incomplete merge writes none), so a summary never outlives the rows it condenses.
+pub(super) fn remove_summary(out: &Path) -> Result<(), FileError> {
+    let path = summary_path(out);
+    let target = files::output_target(&path)?;
+    let err = |source| FileError::Write {
+        path: path.clone(),
+        source,
+    };
+    match std::fs::remove_file(&target) {
+        Ok(()) => files::sync_parent_dir(&target).map_err(err),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(()),
+        Err(e) => Err(err(e)),
+    }
 }
 
 /// Value at quantile `q` (0..1) of sorted data by linear interpolation (Hyndman-Fan type 7).
