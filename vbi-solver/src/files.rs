@@ -129,8 +129,12 @@ fn kind_of(ft: std::fs::FileType) -> &'static str {
     }
 }
 
-/// Read a text file of at most `limit` bytes. `what` names it in errors (`scenario`,
-/// `profile_csv`). The type is checked before opening, so a FIFO is refused without blocking.
+/// The UTF-8 byte-order mark, U+FEFF.
+const BOM: &[u8] = b"\xEF\xBB\xBF";
+
+/// Read a text file of at most `limit` bytes, less a leading byte-order mark. `what` names it
+/// in errors (`scenario`, `profile_csv`). The type is checked before opening, so a FIFO is
+/// refused without blocking.
 pub fn read_text(path: &Path, what: &'static str, limit: u64) -> Result<String, FileError> {
     use std::io::Read;
     let read_err = |source| FileError::Read {
@@ -162,6 +166,11 @@ pub fn read_text(path: &Path, what: &'static str, limit: u64) -> Result<String, 
         .map_err(read_err)?;
     if bytes.len() as u64 > limit {
         return Err(too_large());
+    }
+    // A byte-order mark (spreadsheets write one before UTF-8 CSV) is not text: without this the
+    // first field's name or a RON file's opening `(` would not be recognized behind it.
+    if bytes.starts_with(BOM) {
+        bytes.drain(..BOM.len());
     }
     String::from_utf8(bytes).map_err(|e| FileError::NotUtf8 {
         what,
@@ -222,15 +231,57 @@ pub fn sync_parent_dir(file: &Path) -> io::Result<()> {
     }
 }
 
+/// The temporary files of the [`AtomicFile`]s of this process not yet committed or dropped.
+static UNFINISHED: std::sync::Mutex<Vec<PathBuf>> = std::sync::Mutex::new(Vec::new());
+
+/// Remove the temporary files of every [`AtomicFile`] of this process still being written.
+/// For a program about to end on a signal (Ctrl-C, `kill`), which runs no destructor: without
+/// it such a file (a history of hundreds of MB, say) stays behind its target for good. The
+/// targets are untouched.
+pub fn remove_unfinished() {
+    remove_listed(|_| true);
+}
+
+/// Remove the listed temporary files that `which` selects.
+fn remove_listed(which: impl Fn(&Path) -> bool) {
+    let list = UNFINISHED.lock().unwrap_or_else(|e| e.into_inner());
+    for p in list.iter().filter(|p| which(p)) {
+        let _ = std::fs::remove_file(p);
+    }
+}
+
+/// An entry of [`UNFINISHED`], taken out when dropped.
+struct Unfinished(PathBuf);
+
+impl Unfinished {
+    fn new(p: &Path) -> Unfinished {
+        let mut list = UNFINISHED.lock().unwrap_or_else(|e| e.into_inner());
+        list.push(p.to_path_buf());
+        Unfinished(p.to_path_buf())
+    }
+}
+
+impl Drop for Unfinished {
+    fn drop(&mut self) {
+        let mut list = UNFINISHED.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(k) = list.iter().position(|p| *p == self.0) {
+            list.swap_remove(k);
+        }
+    }
+}
+
 /// A whole file being written: bytes go to a uniquely named temporary file beside the target,
 /// which [`AtomicFile::commit`] renames over the target. Dropped without a commit (an error,
-/// a panic), the temporary file is removed and the target is untouched.
+/// a panic), the temporary file is removed and the target is untouched; on a signal, the
+/// program's handler removes it ([`remove_unfinished`]).
 pub struct AtomicFile {
     /// The output as the user gave it (for messages).
     path: PathBuf,
     /// The regular file that the commit replaces.
     target: PathBuf,
     out: BufWriter<tempfile::NamedTempFile>,
+    /// Its temporary file listed for [`remove_unfinished`] until the commit or the drop.
+    listed: Unfinished,
 }
 
 impl AtomicFile {
@@ -245,9 +296,17 @@ impl AtomicFile {
             .file_name()
             .map(|n| n.to_string_lossy().into_owned())
             .unwrap_or_default();
-        let tmp = tempfile::Builder::new()
-            .prefix(&format!(".{name}."))
-            .suffix(".tmp")
+        let prefix = format!(".{name}.");
+        let mut builder = tempfile::Builder::new();
+        builder.prefix(&prefix).suffix(".tmp");
+        // A new file gets the mode `>` in a shell gives it, 0666 less the umask, as
+        // `std::fs::write` does; a temporary file's own 0600 would carry over the rename.
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::PermissionsExt;
+            builder.permissions(std::fs::Permissions::from_mode(0o666));
+        }
+        let tmp = builder
             .tempfile_in(&dir)
             .map_err(|source| FileError::Write {
                 path: path.to_path_buf(),
@@ -256,6 +315,7 @@ impl AtomicFile {
         Ok(AtomicFile {
             path: path.to_path_buf(),
             target,
+            listed: Unfinished::new(tmp.path()),
             out: BufWriter::new(tmp),
         })
     }
@@ -287,20 +347,26 @@ impl AtomicFile {
     /// [`AtomicFile::commit`], handing back the open file now at the target (and any lock
     /// taken on it), positioned at its end.
     pub fn commit_keep(self) -> Result<std::fs::File, FileError> {
-        let path = self.path.clone();
+        let AtomicFile {
+            path,
+            target,
+            out,
+            listed,
+        } = self;
         let err = |source| FileError::Write {
             path: path.clone(),
             source,
         };
-        let tmp = self.out.into_inner().map_err(|e| err(e.into_error()))?;
-        if let Ok(meta) = std::fs::metadata(&self.target) {
+        let tmp = out.into_inner().map_err(|e| err(e.into_error()))?;
+        if let Ok(meta) = std::fs::metadata(&target) {
             tmp.as_file()
                 .set_permissions(meta.permissions())
                 .map_err(err)?;
         }
         tmp.as_file().sync_all().map_err(err)?;
-        let file = tmp.persist(&self.target).map_err(|e| err(e.error))?;
-        sync_parent_dir(&self.target).map_err(err)?;
+        let file = tmp.persist(&target).map_err(|e| err(e.error))?;
+        drop(listed);
+        sync_parent_dir(&target).map_err(err)?;
         Ok(file)
     }
 }
@@ -374,6 +440,19 @@ mod tests {
         assert!(e.to_string().contains("a directory"), "{e}");
     }
 
+    /// A leading byte-order mark is dropped (a RON file or stock CSV saved by a spreadsheet
+    /// was refused at its first character, which looked right); one inside the text stays.
+    #[test]
+    fn a_byte_order_mark_is_not_part_of_the_text() {
+        let d = dir();
+        let p = d.path().join("s.ron");
+        std::fs::write(&p, "\u{feff}(spans: 1)\u{feff}").unwrap();
+        assert_eq!(
+            read_text(&p, "scenario", 1024).unwrap(),
+            "(spans: 1)\u{feff}"
+        );
+    }
+
     #[test]
     fn bounded_read_refuses_a_large_file() {
         let d = dir();
@@ -382,6 +461,59 @@ mod tests {
         let e = read_text(&p, "scenario", 1024).unwrap_err();
         assert!(matches!(e, FileError::TooLarge { .. }), "{e}");
         assert_eq!(read_text(&p, "scenario", 4096).unwrap().len(), 2048);
+    }
+
+    /// A new output has the mode a shell's `>` gives (0666 less the umask, as `std::fs::write`
+    /// creates a file), not the temporary file's 0600, and a replaced one keeps its own. (A
+    /// defect found by trying it: merged files, histories and exports were 0600 whatever the
+    /// umask, unreadable to the group on a shared cluster.)
+    #[cfg(unix)]
+    #[test]
+    fn a_new_output_has_the_mode_of_a_shell_redirect() {
+        use std::os::unix::fs::PermissionsExt;
+        let d = dir();
+        let mode = |p: &Path| std::fs::metadata(p).unwrap().permissions().mode() & 0o777;
+        let (shell, ours) = (d.path().join("shell.csv"), d.path().join("ours.csv"));
+        std::fs::write(&shell, "x").unwrap();
+        write_atomic(&ours, b"x").unwrap();
+        assert_eq!(mode(&ours), mode(&shell));
+        std::fs::set_permissions(&ours, std::fs::Permissions::from_mode(0o640)).unwrap();
+        write_atomic(&ours, b"y").unwrap();
+        assert_eq!(mode(&ours), 0o640);
+    }
+
+    /// What a signal handler removes: the temporary files being written, and none of those
+    /// committed or dropped (which are gone from the list), nor any target.
+    #[test]
+    fn unfinished_files_are_removed_and_targets_kept() {
+        let d = dir();
+        let (a, b) = (d.path().join("a.csv"), d.path().join("b.csv"));
+        std::fs::write(&a, "kept").unwrap();
+        let mut open = AtomicFile::create(&a).unwrap();
+        open.write_all(b"half").unwrap();
+        open.flush().unwrap();
+        write_atomic(&b, b"done").unwrap();
+        let names = || {
+            let mut n: Vec<String> = (std::fs::read_dir(d.path()).unwrap())
+                .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+                .collect();
+            n.sort();
+            n
+        };
+        assert_eq!(names().len(), 3, "{:?}", names());
+        // Only this test's files: the other tests of this binary write theirs meanwhile.
+        remove_listed(|p| p.starts_with(d.path()));
+        assert_eq!(names(), ["a.csv", "b.csv"]);
+        assert_eq!(std::fs::read_to_string(&a).unwrap(), "kept");
+        assert_eq!(std::fs::read_to_string(&b).unwrap(), "done");
+        drop(open);
+        assert!(
+            !UNFINISHED
+                .lock()
+                .unwrap()
+                .iter()
+                .any(|p| p.starts_with(d.path()))
+        );
     }
 
     #[test]

@@ -2,7 +2,8 @@
 //!
 //! Exit codes: 0 success (also when the reader of stdout has gone away, as in `vbi ... | head`),
 //! 2 bad input (usage, files, model or scenario errors), 3 numerical failure (instability,
-//! non-finite results), 1 anything else (an output that cannot be written).
+//! non-finite results), 1 anything else (an output that cannot be written), 130 interrupted by a
+//! signal (after removing the temporary files of the outputs being written).
 
 #![forbid(unsafe_code)]
 
@@ -31,6 +32,13 @@ fn parser_exit(e: &clap::Error) -> ExitCode {
 }
 
 fn main() -> ExitCode {
+    // Ctrl-C, `kill` or a closed terminal: remove the temporary files of the outputs being
+    // written (a history, a sweep's rewrite), then end as a shell reports an interrupted
+    // command. A sweep's rows appended so far stay in its file for the next run to resume.
+    let _ = ctrlc::set_handler(|| {
+        vbi_solver::files::remove_unfinished();
+        std::process::exit(130);
+    });
     let cli = match vbi::cli::Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) => return parser_exit(&e),

@@ -31,7 +31,7 @@ const EXAMPLES: &str = "Examples:
   vbi completions bash > ~/.local/share/bash-completion/completions/vbi
   vbi man > vbi.1
 
-Exit codes: 0 success, 1 an output could not be written, 2 bad input, 3 numerical failure.";
+Exit codes: 0 success, 1 an output could not be written, 2 bad input, 3 numerical failure, 130 interrupted.";
 
 /// Vehicle-bridge interaction by Kane's method.
 #[derive(Debug, Parser)]

@@ -387,3 +387,57 @@ fn an_unwritable_output_exits_1_in_every_subcommand() {
     let _ = std::fs::remove_dir_all(&tmp);
     assert!(failures.is_empty(), "\n{}", failures.join("\n"));
 }
+
+/// Interrupted by a signal while it writes a history (Ctrl-C, `kill`), `vbi` removes the
+/// temporary file of that output and exits 130, as a shell reports an interrupted command;
+/// the output's old content is untouched, and a new file has the mode a shell's `>` would
+/// give it. (Defects found by trying it: the temporary file, hundreds of MB, stayed behind for
+/// good, and new outputs were 0600 whatever the umask.)
+#[test]
+fn an_interrupted_history_leaves_no_temporary_file() {
+    let d = tmpdir("interrupted-history");
+    let out = d.join("h.csv");
+    std::fs::write(&out, "old\n").unwrap();
+    let temporary = || {
+        (std::fs::read_dir(&d).unwrap().flatten())
+            .any(|e| e.file_name().to_string_lossy().ends_with(".tmp"))
+    };
+    // A long history (100 spans): its file is still being written when the signal comes.
+    let child = vbi()
+        .args(["run", "--spans", "100", "--vehicle", "sa5", "--history"])
+        .arg(&out)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let t0 = Instant::now();
+    while !temporary() {
+        assert!(t0.elapsed() < HANG, "no temporary file appeared");
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    let kill = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(kill.success());
+    let o = wait_or_kill(child, HANG).expect("the run ends on the signal");
+    assert_eq!(o.status.code(), Some(130));
+    assert!(!temporary(), "a temporary file was left");
+    assert_eq!(std::fs::read_to_string(&out).unwrap(), "old\n");
+
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        let mode = |p: &Path| std::fs::metadata(p).unwrap().permissions().mode() & 0o777;
+        let (new, shell) = (d.join("new.csv"), d.join("shell.csv"));
+        std::fs::write(&shell, "x").unwrap();
+        let o = vbi()
+            .args(["run", "--spans", "1", "--vehicle", "sa5", "--history"])
+            .arg(&new)
+            .output()
+            .unwrap();
+        assert!(o.status.success());
+        assert_eq!(mode(&new), mode(&shell));
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}

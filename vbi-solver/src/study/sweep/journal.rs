@@ -155,9 +155,10 @@ impl Journal {
             path: path.to_path_buf(),
             target,
             file,
-            len: text.len() as u64,
+            len: 0,
         };
-        j.file.seek(SeekFrom::End(0)).map_err(|e| j.error(e))?;
+        // The file's own length (the text lacks a byte-order mark the file may start with).
+        j.len = j.file.seek(SeekFrom::End(0)).map_err(|e| j.error(e))?;
         Ok((j, text))
     }
 
