@@ -366,6 +366,66 @@ fn a_merge_does_not_write_over_a_file_a_sweep_holds() {
     let _ = std::fs::remove_dir_all(&d);
 }
 
+/// Rows the grid now computes another way are refused as rows of other cases are (they are
+/// not bit for bit what a fresh run writes), but the message says so instead of naming edited
+/// inputs that were not edited: a spans axis grown from 1, 2 to 1, 2, 3 branches off a longer
+/// viaduct, a hog axis grown from two hogs to three superposes. (A defect found by trying it:
+/// the refusal blamed other parameters, another vehicle, another shard or an older solver.)
+#[test]
+fn rows_computed_another_way_are_refused_by_that_name() {
+    let d = dir("regrouped");
+    let base = Study {
+        base: Scenario {
+            span_length_m: 16.0,
+            ..Scenario::default()
+        },
+        vehicle: vec!["sa5".into()],
+        speed_kmh: vec![125.0],
+        ..Study::default()
+    };
+    let refusal = |first: &Study, then: &Study, name: &str| {
+        let p = d.join(name);
+        sweep(first, &opts(&p, 1), &resolve).unwrap();
+        let text = read(&p);
+        let e = sweep(then, &opts(&p, 1), &resolve).err().expect("refused");
+        assert_eq!(read(&p), text, "the file is kept");
+        e.to_string()
+    };
+    let spans = |v: Vec<usize>| Study {
+        spans: v,
+        ..base.clone()
+    };
+    let e = refusal(&spans(vec![1, 2]), &spans(vec![1, 2, 3]), "spans.csv");
+    assert!(
+        e.contains("3 rows") && e.contains("computed another way"),
+        "{e}"
+    );
+    let hogs = |v: Vec<f64>| Study {
+        spans: vec![1],
+        hog_mm: v,
+        ..base.clone()
+    };
+    let e = refusal(
+        &hogs(vec![0.0, 35.0]),
+        &hogs(vec![0.0, 35.0, 70.0]),
+        "hogs.csv",
+    );
+    assert!(
+        e.contains("2 rows") && e.contains("computed another way"),
+        "{e}"
+    );
+    let other = Study {
+        speed_kmh: vec![80.0],
+        ..base.clone()
+    };
+    let e = refusal(&base, &other, "speed.csv");
+    assert!(
+        e.contains("other parameters") && !e.contains("another way"),
+        "{e}"
+    );
+    let _ = std::fs::remove_dir_all(&d);
+}
+
 /// A sweep over the number of spans goes through one long crossing per cell
 /// (`prefix_viaducts`) and gives the numbers of direct runs, whatever the thread count.
 #[test]

@@ -246,6 +246,8 @@ pub(super) struct Resume {
     pub kept: String,
     /// Rows of cases the study does not define.
     pub foreign: usize,
+    /// Their identities, each with its number of rows.
+    pub foreign_ids: HashMap<String, usize>,
     /// Whole rows of the study's cases that are not valid (corrupted): their cases run again.
     pub rejected: usize,
     /// Cases recorded as failed: they run again.
@@ -375,6 +377,7 @@ pub(super) fn resume(
         let id = f[CASE_ID];
         let Some(case) = want.get(id) else {
             out.foreign += 1;
+            *out.foreign_ids.entry(id.to_string()).or_default() += 1;
             continue;
         };
         match check(&f, case, sharing, step) {

@@ -110,8 +110,7 @@ pub enum SweepError {
     },
     /// The output file holds rows of cases the study does not define.
     #[error(
-        "`{path}` holds {rows} rows of cases this study does not define (other parameters, \
-         another vehicle or table content, another shard, or an older solver); the file is \
+        "`{path}` holds {rows} rows of cases this study does not define ({why}); the file is \
          kept as it is. Choose another --out, or pass --discard-stale to drop those rows"
     )]
     Stale {
@@ -119,6 +118,8 @@ pub enum SweepError {
         path: String,
         /// Rows of other cases.
         rows: usize,
+        /// Why, as far as the rows tell.
+        why: String,
     },
     /// A thread count outside `1..=MAX_THREADS`.
     #[error("--threads {requested}: need 1 to {MAX_THREADS}")]
@@ -331,6 +332,68 @@ pub fn sweep(
     sweep_with_progress(study, opts, resolve, &mut Silent)
 }
 
+/// The identity of case `c` of `study` computed by `m`: what ran (static loads resolved) and
+/// how.
+fn case_id(
+    c: &Case,
+    m: Method,
+    study: &Study,
+    digests: &mut FileDigests,
+) -> Result<String, SweepError> {
+    // A stock's bridge id is part of the identity: two bridges of one stock may be alike.
+    let bridge = c
+        .bridge_id
+        .as_ref()
+        .map_or(String::new(), |b| format!(" bridge {b}"));
+    // Measuring the load sharing watches every step (no span retires early).
+    let sharing = if study.load_sharing {
+        " load_sharing"
+    } else {
+        ""
+    };
+    // A checked step adds a column.
+    let step = if study.check_step { " check_step" } else { "" };
+    Ok(stable_id(&format!(
+        "{} {m:?}{bridge}{sharing}{step}",
+        case_identity(&c.scenario, digests)?
+    )))
+}
+
+/// How many of the rows of other cases (`foreign`: their identities, with their rows) are
+/// rows of `cases` computed in another way than `how` says: the identity of the case by
+/// another [`Method`]. Growing an axis changes the way (a spans axis's longest viaduct, a hog
+/// axis that superposes from three hogs), which the refusal should say rather than suggest an
+/// edited input. Only on the way to that refusal: it hashes every case once per way.
+fn computed_otherwise(
+    cases: &[Case],
+    how: &[Method],
+    study: &Study,
+    foreign: &HashMap<String, usize>,
+    digests: &mut FileDigests,
+) -> Result<usize, SweepError> {
+    let longest = cases.iter().map(|c| c.scenario.spans).max().unwrap_or(0);
+    let mut found = 0;
+    let mut seen = HashSet::new();
+    for (c, m) in cases.iter().zip(how) {
+        let ways = [Method::Superpose, Method::Direct]
+            .into_iter()
+            .chain((2..=longest.max(MAX_OLD_PREFIX)).map(Method::Prefix));
+        for w in ways.filter(|w| w != m) {
+            let id = case_id(c, w, study, digests)?;
+            if let Some(&rows) = foreign.get(&id)
+                && seen.insert(id)
+            {
+                found += rows;
+            }
+        }
+    }
+    Ok(found)
+}
+
+/// Longest viaduct of an older grid's spans axis that [`computed_otherwise`] looks for
+/// beyond the grid's own: a grid cut from 1..=15 spans to fewer still names its rows.
+const MAX_OLD_PREFIX: usize = 15;
+
 /// How the sweep computes a case; part of its identity, since the ways agree to about 1e-12
 /// but not bit for bit.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -461,23 +524,7 @@ pub fn sweep_with_progress(
     let how = methods(&cases, study.load_sharing);
     let mut digests = FileDigests::default();
     for (c, m) in cases.iter_mut().zip(&how) {
-        // A stock's bridge id is part of the identity: two bridges of one stock may be alike.
-        let bridge = c
-            .bridge_id
-            .as_ref()
-            .map_or(String::new(), |b| format!(" bridge {b}"));
-        // Measuring the load sharing watches every step (no span retires early).
-        let sharing = if study.load_sharing {
-            " load_sharing"
-        } else {
-            ""
-        };
-        // A checked step adds a column.
-        let step = if study.check_step { " check_step" } else { "" };
-        c.id = stable_id(&format!(
-            "{} {m:?}{bridge}{sharing}{step}",
-            case_identity(&c.scenario, &mut digests)?
-        ));
+        c.id = case_id(c, *m, study, &mut digests)?;
     }
     let mark = StudyMark {
         id: stable_id(
@@ -512,9 +559,27 @@ pub fn sweep_with_progress(
         study.check_step,
     )?;
     if state.foreign > 0 && !opts.discard_stale {
+        let regrouped = computed_otherwise(&cases, &how, study, &state.foreign_ids, &mut digests)?;
+        let why = match regrouped {
+            0 => "other parameters, another vehicle or table content, another shard, or an \
+                  older solver"
+                .to_string(),
+            n if n == state.foreign => "they are cases of this grid computed another way: \
+                 a longer spans axis branches each viaduct off a longer one, and a hog axis of \
+                 three or more superposes its crossings; the ways agree to about 1e-12 but not \
+                 bit for bit"
+                .to_string(),
+            n => format!(
+                "{n} of them are cases of this grid computed another way (a longer spans axis \
+                 branches each viaduct off a longer one, and a hog axis of three or more \
+                 superposes its crossings), the others of other parameters, another vehicle \
+                 or table content, another shard, or an older solver"
+            ),
+        };
         return Err(SweepError::Stale {
             path: opts.out.display().to_string(),
             rows: state.foreign,
+            why,
         });
     }
     summary::remove_summary(&opts.out)?;
