@@ -387,7 +387,7 @@ fn rows_computed_another_way_are_refused_by_that_name() {
         let p = d.join(name);
         sweep(first, &opts(&p, 1), &resolve).unwrap();
         let text = read(&p);
-        let e = sweep(then, &opts(&p, 1), &resolve).err().expect("refused");
+        let e = sweep(then, &opts(&p, 1), &resolve).expect_err("refused");
         assert_eq!(read(&p), text, "the file is kept");
         e.to_string()
     };
