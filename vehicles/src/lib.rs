@@ -85,10 +85,16 @@ pub fn ron_source(name: &str) -> Option<&'static str> {
     builtin(name).map(|b: &'static Builtin| b.ron())
 }
 
-/// A built-in vehicle by name; also `b-train-<n>` for [`btrain`]`(n)` (n up to 64).
+/// Trailers of the longest `b-train-<n>` by name.
+pub const MAX_BTRAIN_TRAILERS: usize = 64;
+
+/// A built-in vehicle by name; also `b-train-<n>` for [`btrain`]`(n)` (1 to
+/// [`MAX_BTRAIN_TRAILERS`] trailers: a B-train has at least one).
 pub fn by_name(name: &str) -> Option<Vehicle> {
     if let Some(n) = name.strip_prefix("b-train-") {
-        return n.parse::<usize>().ok().filter(|&n| n <= 64).map(btrain);
+        return (n.parse::<usize>().ok())
+            .filter(|n| (1..=MAX_BTRAIN_TRAILERS).contains(n))
+            .map(btrain);
     }
     builtin(name).map(|b| b.description().clone())
 }
@@ -101,7 +107,9 @@ pub fn lookup(name: &str) -> Result<Vehicle, ModelError> {
         name: name.to_string(),
         hint: {
             let hint = kane_core::model::did_you_mean(name, names());
-            if hint.is_empty() {
+            if name.starts_with("b-train-") {
+                format!(" (b-train-<n> takes n = 1 to {MAX_BTRAIN_TRAILERS} trailers)")
+            } else if hint.is_empty() {
                 format!(" (built-in: {}, b-train-<n>)", names().join(", "))
             } else {
                 hint
@@ -112,6 +120,20 @@ pub fn lookup(name: &str) -> Result<Vehicle, ModelError> {
 
 #[cfg(test)]
 mod tests {
+    /// A B-train has 1 to 64 trailers by name; `b-train-0` (a prime mover whose trailer
+    /// parameters go unused) is refused naming the range, not derived into a model that
+    /// `vbi vehicle check` then faults for parameters the user cannot edit.
+    #[test]
+    fn b_trains_by_name_take_one_to_64_trailers() {
+        assert!(super::by_name("b-train-1").is_some());
+        assert!(super::by_name("b-train-64").is_some());
+        for bad in ["b-train-0", "b-train-65", "b-train-x"] {
+            assert!(super::by_name(bad).is_none(), "{bad}");
+            let e = super::lookup(bad).unwrap_err().to_string();
+            assert!(e.contains("b-train-<n> takes n = 1 to 64 trailers"), "{e}");
+        }
+    }
+
     #[test]
     fn every_builtin_parses_and_round_trips() {
         for name in super::names() {

@@ -91,6 +91,20 @@ pub enum AxisError {
     /// A range of more than ten million values.
     #[error("`{0}` has too many values")]
     TooLong(String),
+    /// A range whose STOP is not START plus a whole number of steps: both ends are included,
+    /// so the range would silently end short of the STOP it names.
+    #[error(
+        "`{text}`: STOP is not START plus a whole number of steps (the last value would be \
+         {last}); give a STOP on the steps ({last} or {next}) or another STEP"
+    )]
+    OffStep {
+        /// The range.
+        text: String,
+        /// The last value of the range below STOP, and the next one above it.
+        last: f64,
+        /// See `last`.
+        next: f64,
+    },
     /// A roughness that is neither `none` nor a class.
     #[error(transparent)]
     Surface(#[from] ParseChoiceError),
@@ -304,8 +318,8 @@ pub fn stable_id(text: &str) -> String {
     format!("{h:016x}")
 }
 
-/// Parse an axis: `START:STOP:STEP` (inclusive, STOP reached within 1e-9 of a step), a comma
-/// list, or one value.
+/// Parse an axis: `START:STOP:STEP` (both ends included: STOP must be START plus a whole
+/// number of steps, to 1e-9 of a step), a comma list, or one value.
 pub fn parse_axis(text: &str) -> Result<Vec<f64>, AxisError> {
     let t = text.trim();
     if t.contains(':') {
@@ -323,18 +337,25 @@ pub fn parse_axis(text: &str) -> Result<Vec<f64>, AxisError> {
         if !(s.is_finite() && s > 0.0 && a.is_finite() && b.is_finite() && b >= a) {
             return Err(AxisError::Backwards(text.to_string()));
         }
-        let n = ((b - a) / s + 1e-9).floor() as usize;
-        if n > 10_000_000 {
+        let steps = (b - a) / s;
+        if steps > 10_000_000.0 {
             return Err(AxisError::TooLong(text.to_string()));
         }
         // Values as START + i STEP, rounded to 12 significant digits so that 0.1 steps print
         // as written.
-        return Ok((0..=n)
-            .map(|i| {
-                let v = a + i as f64 * s;
-                format!("{v:.12e}").parse().unwrap_or(v)
-            })
-            .collect());
+        let value = |i: usize| {
+            let v = a + i as f64 * s;
+            format!("{v:.12e}").parse().unwrap_or(v)
+        };
+        let n = (steps + 1e-9).floor() as usize;
+        if steps - n as f64 > 1e-9 {
+            return Err(AxisError::OffStep {
+                text: text.to_string(),
+                last: value(n),
+                next: value(n + 1),
+            });
+        }
+        return Ok((0..=n).map(value).collect());
     }
     t.split(',')
         .map(|s| {
@@ -778,6 +799,15 @@ mod tests {
             parse_axis("1:x:1").unwrap_err().to_string(),
             "`x` in `1:x:1` is not a number"
         );
+        // Both ends are included, so a STOP off the steps is refused rather than cut short
+        // (60:70:3 gave 60, 63, 66, 69 without a word); a STOP reached within round-off is not.
+        assert_eq!(
+            parse_axis("60:70:3").unwrap_err().to_string(),
+            "`60:70:3`: STOP is not START plus a whole number of steps (the last value would be \
+             69); give a STOP on the steps (69 or 72) or another STEP"
+        );
+        assert_eq!(parse_axis("20:140:0.01").unwrap().len(), 12_001);
+        assert_eq!(parse_axis("0:1:0.1").unwrap().last(), Some(&1.0));
         assert!(matches!(
             parse_roughness_axis("B,Q"),
             Err(AxisError::Surface(_))

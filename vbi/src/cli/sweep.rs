@@ -19,7 +19,7 @@ use vbi_solver::study::{Study, parse_axis, parse_roughness_axis};
 
 /// The end of `vbi sweep --help`: the RANGE syntax and examples.
 const SWEEP_HELP: &str = "A RANGE is START:STOP:STEP (both ends included: 60:120:20 is 60, 80, \
-100, 120), a comma list a,b,c, or one value.
+100, 120; a STOP off the steps, 60:70:3, is refused), a comma list a,b,c, or one value.
 
 Examples:
   vbi sweep --speed-kmh 60:120:10 --spans 1,5,15 --out sweep.csv

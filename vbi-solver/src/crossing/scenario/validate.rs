@@ -548,7 +548,9 @@ impl Scenario {
                 return Err(field(
                     "bridge",
                     format!(
-                        "a continuous girder of {n} spans with {} modes per span needs {dofs}                          finite-element unknowns, more than {MAX_GIRDER_DOFS}: use fewer spans or                          modes, or export the modes of a coarser model to a modal file",
+                        "a continuous girder of {n} spans with {} modes per span needs {dofs} \
+                         finite-element unknowns, more than {MAX_GIRDER_DOFS}: use fewer spans or \
+                         modes, or export the modes of a coarser model to a modal file",
                         self.modes
                     ),
                 ));

@@ -18,7 +18,7 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use crate::crossing::scenario::{BridgeModel, Scenario, ScenarioError};
+use crate::crossing::scenario::{BridgeModel, MAX_SPANS, Scenario, ScenarioError};
 
 pub mod generate;
 
@@ -159,7 +159,7 @@ pub fn parse_stock(text: &str, path: &Path) -> Result<Vec<StockBridge>, StockErr
             return Err(err(
                 n,
                 None,
-                format!("the header is `{h}`; a stock file starts with `{STOCK_HEADER}`"),
+                format!("the header is `{h}`; a stock file's header is exactly `{STOCK_HEADER}`"),
             ));
         }
         None => {
@@ -210,6 +210,14 @@ pub fn parse_stock(text: &str, path: &Path) -> Result<Vec<StockBridge>, StockErr
                 format!("`{}` is not a number of spans (at least 1)", f[1]),
             )
         })?;
+        // Bounded before one value is spread over the spans: 3e9 spans would allocate 24 GB.
+        if spans > MAX_SPANS {
+            return Err(err(
+                n,
+                Some("spans"),
+                format!("{spans} spans is more than {MAX_SPANS}"),
+            ));
+        }
         // One value for every span, or one per span.
         let per_span = |c: usize| -> Result<Vec<f64>, StockError> {
             let words: Vec<&str> = f[c].split(';').map(str::trim).collect();
@@ -323,6 +331,11 @@ mod tests {
             (
                 &format!("{h}\nA,0,28,19929,6.6e10,0.02,simple\n"),
                 "line 2, column `spans`",
+            ),
+            // Named by its own column, and refused before 24 GB of span values are spread.
+            (
+                &format!("{h}\nA,3000000000,28,19929,6.6e10,0.02,simple\n"),
+                "line 2, column `spans`: 3000000000 spans is more than 1000",
             ),
             (
                 &format!("{h}\nA,1,28,19929,6.6e10,0.02,hinged\n"),
