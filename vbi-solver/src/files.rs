@@ -270,6 +270,23 @@ impl Drop for Unfinished {
     }
 }
 
+/// The error of creating a temporary file in `dir`, told without the temporary file's name
+/// (tempfile appends `at path "…/.NAME.XXXXXX.tmp"`, a name the user never gave): a missing
+/// directory says so, anything else keeps the system's reason.
+fn without_temporary_path(e: io::Error, dir: &Path) -> io::Error {
+    if e.kind() == io::ErrorKind::NotFound && !dir.is_dir() {
+        return io::Error::new(
+            e.kind(),
+            format!("the directory `{}` does not exist", dir.display()),
+        );
+    }
+    let text = e.to_string();
+    match text.split_once(" at path ") {
+        Some((reason, _)) => io::Error::new(e.kind(), reason.to_string()),
+        None => e,
+    }
+}
+
 /// A whole file being written: bytes go to a uniquely named temporary file beside the target,
 /// which [`AtomicFile::commit`] renames over the target. Dropped without a commit (an error,
 /// a panic), the temporary file is removed and the target is untouched; on a signal, the
@@ -306,12 +323,10 @@ impl AtomicFile {
             use std::os::unix::fs::PermissionsExt;
             builder.permissions(std::fs::Permissions::from_mode(0o666));
         }
-        let tmp = builder
-            .tempfile_in(&dir)
-            .map_err(|source| FileError::Write {
-                path: path.to_path_buf(),
-                source,
-            })?;
+        let tmp = builder.tempfile_in(&dir).map_err(|e| FileError::Write {
+            path: path.to_path_buf(),
+            source: without_temporary_path(e, &dir),
+        })?;
         Ok(AtomicFile {
             path: path.to_path_buf(),
             target,
@@ -450,6 +465,19 @@ mod tests {
         assert_eq!(
             read_text(&p, "scenario", 1024).unwrap(),
             "(spans: 1)\u{feff}"
+        );
+    }
+
+    /// An output in a missing directory says so, and names no temporary file.
+    #[test]
+    fn an_output_in_a_missing_directory_names_it() {
+        let d = dir();
+        let out = d.path().join("no").join("h.csv");
+        let e = write_atomic(&out, b"x").unwrap_err();
+        let text = format!("{e}: {}", std::error::Error::source(&e).unwrap());
+        assert!(
+            text.contains("does not exist") && !text.contains(".tmp"),
+            "{text}"
         );
     }
 

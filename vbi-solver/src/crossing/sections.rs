@@ -99,11 +99,7 @@ pub struct SectionResult {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SectionError {
     /// Outside the bridge or not finite.
-    #[error(
-        "section {} m is not on the bridge (0 to {} m from the first support)",
-        Sig(*.x),
-        Sig(*.length)
-    )]
+    #[error("section {x} m is not on the bridge (0 to {length} m from the first support)")]
     OffBridge {
         /// The section given, m.
         x: f64,

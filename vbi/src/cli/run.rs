@@ -703,12 +703,25 @@ fn run_and_print(args: &RunArgs) -> Result<(), CliError> {
         sharing,
         progress: CrossingProgress::default(),
     };
-    let history_error = |source| match &args.history {
-        Some(p) => CliError::Write {
-            path: p.display().to_string(),
-            source,
-        },
-        None => CliError::Io(source),
+    let history_error = |source: std::io::Error| {
+        // A history that could not be started is the file's own error, which names it.
+        if source
+            .get_ref()
+            .is_some_and(|e| e.is::<vbi_solver::files::FileError>())
+        {
+            let inner = source.into_inner().expect("checked: it has an inner error");
+            let file = inner
+                .downcast::<vbi_solver::files::FileError>()
+                .expect("checked: a FileError");
+            return CliError::File(*file);
+        }
+        match &args.history {
+            Some(p) => CliError::Write {
+                path: p.display().to_string(),
+                source,
+            },
+            None => CliError::Io(source),
+        }
     };
     let result = scenario
         .run_observed(&mut obs)

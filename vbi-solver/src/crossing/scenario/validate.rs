@@ -241,10 +241,9 @@ impl Scenario {
                     return Err(field(
                         "sections_m",
                         format!(
-                            "section {} m is not on the bridge (0 to {} m from the first \
-                             support)",
-                            Sig(x),
-                            Sig(length)
+                            // Unrounded: 28.0000001 on a 28 m bridge must not read "28".
+                            "section {x} m is not on the bridge (0 to {length} m from the first \
+                             support)"
                         ),
                     ));
                 }
