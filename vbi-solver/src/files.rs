@@ -476,7 +476,7 @@ mod tests {
         let e = write_atomic(&out, b"x").unwrap_err();
         let text = format!("{e}: {}", std::error::Error::source(&e).unwrap());
         assert!(
-            text.contains("does not exist") && !text.contains(".tmp"),
+            text.contains("does not exist") && !text.contains(".h.csv."),
             "{text}"
         );
     }
