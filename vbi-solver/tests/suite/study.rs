@@ -426,6 +426,68 @@ fn rows_computed_another_way_are_refused_by_that_name() {
     let _ = std::fs::remove_dir_all(&d);
 }
 
+/// Given the study, a merge checks every row as a resumed sweep does: the shards of a study
+/// merge to the single run's file, and a row edited by hand under its case's identity (the
+/// speed changed) is refused with its line and column, as is a file of another study. (A
+/// defect found by trying it: the merge took such a row, which a resume would not trust.)
+#[test]
+fn a_merge_given_the_study_refuses_an_edited_row() {
+    use vbi_solver::study::sweep::merge_checked;
+    let d = dir("merge-checked");
+    let st = Study {
+        realizations: 1,
+        ..tiny()
+    };
+    let whole = d.join("whole.csv");
+    sweep(&st, &opts(&whole, 1), &resolve).unwrap();
+    let mut parts = Vec::new();
+    for k in 1..=2 {
+        let p = d.join(format!("p{k}.csv"));
+        let mut o = opts(&p, 1);
+        o.shard = Some(Shard { k, n: 2 });
+        sweep(&st, &o, &resolve).unwrap();
+        parts.push(p);
+    }
+    let given = Some((
+        &st,
+        &resolve as &vbi_solver::study::sweep::VehicleResolver<'_>,
+    ));
+    let out = d.join("out.csv");
+    merge_checked(&parts, &out, false, given).unwrap();
+    assert_eq!(read(&out), read(&whole));
+
+    // The speed of the first row of part 1 edited (120 -> 125).
+    let text = read(&parts[0]);
+    let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+    let col = lines[0].split(',').position(|c| c == "speed_kmh").unwrap();
+    let mut f: Vec<&str> = lines[1].split(',').collect();
+    assert_eq!(f[col], "120");
+    f[col] = "125";
+    lines[1] = f.join(",");
+    std::fs::write(&parts[0], lines.join("\n") + "\n").unwrap();
+    let e = merge_checked(&parts, &d.join("bad.csv"), false, given)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("line 2") && e.contains("column `speed_kmh` is not what the study says"),
+        "{e}"
+    );
+    assert!(!d.join("bad.csv").exists());
+
+    // Files of another study, given this one.
+    let other = Study {
+        speed_kmh: vec![130.0],
+        ..st.clone()
+    };
+    let x = d.join("x.csv");
+    sweep(&other, &opts(&x, 1), &resolve).unwrap();
+    let e = merge_checked(&[x], &d.join("bad.csv"), false, given)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("not to the study given"), "{e}");
+    let _ = std::fs::remove_dir_all(&d);
+}
+
 /// A sweep over the number of spans goes through one long crossing per cell
 /// (`prefix_viaducts`) and gives the numbers of direct runs, whatever the thread count.
 #[test]

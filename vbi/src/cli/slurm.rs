@@ -312,9 +312,10 @@ impl Plan {
              fi\n\
              done\n\
              if [ ${{#parts[@]}} -eq 0 ]; then echo \"vbi slurm: no shard left a part file in \"{}; exit 2; fi\n\
-             exec {} merge --out {} \"${{parts[@]}}\"\n",
+             exec {} merge --study {} --out {} \"${{parts[@]}}\"\n",
             q(&self.parts),
             q(&self.vbi),
+            q(&self.study),
             q(&self.out),
         );
         s += "VBI_MERGE\n)\nmerge=${merge%%;*}\n";

@@ -153,7 +153,7 @@ pub struct SweepArgs {
     dry_run: bool,
 }
 
-fn read(what: &'static str, p: &std::path::Path) -> Result<String, CliError> {
+pub(super) fn read(what: &'static str, p: &std::path::Path) -> Result<String, CliError> {
     Ok(vbi_solver::files::read_text(
         p,
         what,

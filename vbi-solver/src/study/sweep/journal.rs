@@ -266,7 +266,7 @@ fn sharing_ok(f: &[&str], asked: bool) -> bool {
 
 /// Why a row of a case of the study cannot be trusted (a study that measures load sharing if
 /// `sharing`, that checks the step if `step`).
-fn check(f: &[&str], case: &Case, sharing: bool, step: bool) -> Result<usize, String> {
+pub(super) fn check(f: &[&str], case: &Case, sharing: bool, step: bool) -> Result<usize, String> {
     let nspans = case.scenario.lengths().len();
     let k: usize = f[SPAN]
         .parse()
@@ -276,7 +276,8 @@ fn check(f: &[&str], case: &Case, sharing: bool, step: bool) -> Result<usize, St
     let want = inputs(case, k, None);
     for (i, (a, b)) in want.iter().zip(f).enumerate() {
         if i != CASE && i != DT && a != b {
-            return Err(format!("column {i}"));
+            let name = HEADER.split(',').nth(i).unwrap_or("?");
+            return Err(format!("column `{name}`"));
         }
     }
     if traffic_inputs(case)

@@ -4,13 +4,15 @@
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
-use super::journal::Held;
+use super::journal::{Held, check};
 use super::summary::{remove_summary, summary, summary_path};
 use super::table::{
     CASE, CASE_ID, COLUMNS, ERROR, HEADER, RESULTS, SPAN, SPANS, STUDY_CASES, STUDY_ID, SweepTable,
     header_mismatch,
 };
 use super::{MAX_SWEEP_FILE_BYTES, SweepError};
+use super::{VehicleResolver, named_cases};
+use crate::study::Study;
 
 /// What a merge found.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
@@ -28,15 +30,36 @@ pub fn merge(inputs: &[PathBuf], out: &Path) -> Result<MergeReport, SweepError> 
     merge_with(inputs, out, false)
 }
 
-/// Join sweep files (shards, or repeated runs) into `out`, sorted by case and span. The files
-/// must share the header and come from one study (every row carries the study's identity); a
-/// row that appears in several files must be identical in all. When cases of the study are
-/// missing or failed, nothing is written unless `allow_incomplete`, and the report lists them.
+/// [`merge_checked`] without the study: the rows are checked for their form, their study and
+/// their identities, not for what the study says of each case.
 pub fn merge_with(
     inputs: &[PathBuf],
     out: &Path,
     allow_incomplete: bool,
 ) -> Result<MergeReport, SweepError> {
+    merge_checked(inputs, out, allow_incomplete, None)
+}
+
+/// Join sweep files (shards, or repeated runs) into `out`, sorted by case and span. The files
+/// must share the header and come from one study (every row carries the study's identity); a
+/// row that appears in several files must be identical in all. When cases of the study are
+/// missing or failed, nothing is written unless `allow_incomplete`, and the report lists them.
+///
+/// With `study` (the study the files were swept from, and how to resolve its vehicles), every
+/// row is also checked as a resumed sweep checks it: of that study, with its case's identity,
+/// every input column what the case says. A row edited by hand (another vehicle, speed or
+/// span length under the case's identity) is then refused naming its line and column; without
+/// the study the merge cannot tell, since a row holds its inputs but not the files behind them.
+pub fn merge_checked(
+    inputs: &[PathBuf],
+    out: &Path,
+    allow_incomplete: bool,
+    study: Option<(&Study, &VehicleResolver<'_>)>,
+) -> Result<MergeReport, SweepError> {
+    let named = match study {
+        Some((st, resolve)) => Some((st, named_cases(st, resolve)?)),
+        None => None,
+    };
     let mut rows: BTreeMap<(usize, usize), String> = BTreeMap::new();
     // case -> (identity, spans, failed)
     let mut cases: BTreeMap<usize, (String, usize, bool)> = BTreeMap::new();
@@ -93,6 +116,29 @@ pub fn merge_with(
                     "line {line}: case {c} span {s} is outside the study's {total} cases of \
                      {spans} spans"
                 )));
+            }
+            if let Some((st, n)) = &named {
+                if (f[STUDY_ID], total) != (n.mark.id.as_str(), n.mark.cases) {
+                    return Err(bad(format!(
+                        "line {line} belongs to study {} of {total} cases, not to the study \
+                         given ({} of {} cases): the file comes from another study, or the \
+                         study file was edited since",
+                        f[STUDY_ID], n.mark.id, n.mark.cases
+                    )));
+                }
+                let case = &n.cases[c];
+                if f[CASE_ID] != case.id {
+                    return Err(bad(format!(
+                        "line {line}: case {c} has identity {}, not the study's {}",
+                        f[CASE_ID], case.id
+                    )));
+                }
+                check(&f, case, st.load_sharing, st.check_step).map_err(|why| {
+                    bad(format!(
+                        "line {line}: case {c} span {s}: {why} is not what the study says of \
+                         the case (an edited row)"
+                    ))
+                })?;
             }
             let failed = !f[ERROR].is_empty();
             if !failed

@@ -52,7 +52,7 @@ pub mod summary;
 pub mod table;
 
 use journal::{Journal, resume};
-pub use merge::{MergeReport, merge, merge_with};
+pub use merge::{MergeReport, merge, merge_checked, merge_with};
 pub use summary::{quantile, summary, summary_path};
 use table::sorted;
 pub use table::{CaseOutcome, HEADER, StudyMark, SweepTable, failed_rows, rows};
@@ -482,24 +482,26 @@ pub(crate) fn chain(e: &dyn std::error::Error) -> String {
     s
 }
 
-/// [`sweep`], telling `progress` how far it has got.
-pub fn sweep_with_progress(
+/// A study's cases as its sweep names them: each case's static loads resolved (the vehicle's
+/// choice where the case leaves it open), its identity (what runs and how), and the study's
+/// mark; with the vehicles resolved on the way and the digests of the files read.
+pub(super) struct Named {
+    pub(super) cases: Vec<Case>,
+    how: Vec<Method>,
+    pub(super) mark: StudyMark,
+    vehicles: HashMap<(String, String), LinearVehicle>,
+    digests: FileDigests,
+}
+
+/// Name the cases of `study` ([`Named`]).
+pub(super) fn named_cases(
     study: &Study,
-    opts: &SweepOptions,
     resolve: &VehicleResolver<'_>,
-    progress: &mut dyn Progress,
-) -> Result<SweepReport, SweepError> {
-    let t0 = Instant::now();
-    if let Some(t) = opts.threads
-        && !(1..=MAX_THREADS).contains(&t)
-    {
-        return Err(SweepError::Threads { requested: t });
-    }
+) -> Result<Named, SweepError> {
     let mut cases = study.cases()?;
     // Vehicles, once each, keyed by name and static loads. Cases that leave the static loads
     // to the vehicle get the vehicle's choice first, so that each case records what runs.
     let mut vehicles: HashMap<(String, String), LinearVehicle> = HashMap::new();
-    let key = |s: &Scenario| (s.vehicle.clone(), format!("{:?}", s.static_loads));
     let mut own: HashMap<String, StaticLoads> = HashMap::new();
     for c in &mut cases {
         if c.scenario.static_loads.is_some() {
@@ -536,6 +538,36 @@ pub fn sweep_with_progress(
         ),
         cases: cases.len(),
     };
+    Ok(Named {
+        cases,
+        how,
+        mark,
+        vehicles,
+        digests,
+    })
+}
+
+/// [`sweep`], telling `progress` how far it has got.
+pub fn sweep_with_progress(
+    study: &Study,
+    opts: &SweepOptions,
+    resolve: &VehicleResolver<'_>,
+    progress: &mut dyn Progress,
+) -> Result<SweepReport, SweepError> {
+    let t0 = Instant::now();
+    if let Some(t) = opts.threads
+        && !(1..=MAX_THREADS).contains(&t)
+    {
+        return Err(SweepError::Threads { requested: t });
+    }
+    let Named {
+        cases,
+        how,
+        mark,
+        mut vehicles,
+        mut digests,
+    } = named_cases(study, resolve)?;
+    let key = |s: &Scenario| (s.vehicle.clone(), format!("{:?}", s.static_loads));
     let mine: Vec<std::ops::Range<usize>> = groups(&cases)
         .into_iter()
         .enumerate()
