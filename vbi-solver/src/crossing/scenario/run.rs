@@ -350,7 +350,9 @@ impl Scenario {
                     warnings.push(Warning::new(
                         format!("span {}", r.index),
                         format!(
-                            "DAF {}: less than {} of the static response, because the tyres                              were in the air (up to {} s) while the vehicle crossed it; the DAF                              of a vehicle in flight, not one on its wheels",
+                            "DAF {}: less than {} of the static response, because the tyres \
+                             were in the air (up to {} s) while the vehicle crossed it; the DAF \
+                             of a vehicle in flight, not one on its wheels",
                             Sig(r.daf),
                             Sig(UNLOADED_DAF),
                             Sig(longest_flight)
