@@ -478,12 +478,32 @@ fn segment_roughness(
     v
 }
 
+/// The roughness of segment `k` (0 the approach) on `[start, end]`, which starts at `origin`
+/// as the segment was first laid out: on a continuous road one realization referred to
+/// `x = 0`, on independent joints the segment's own, referred to its origin.
+fn segment_realization(
+    r: &Roughness,
+    k: usize,
+    origin: f64,
+    start: f64,
+    end: f64,
+) -> Arc<SegmentRoughness> {
+    let (seed, origin) = match r.joints {
+        RoughnessJoints::Continuous => (r.seed, 0.0),
+        RoughnessJoints::Independent => (segment_seed(r.seed, k as u64), origin),
+    };
+    segment_roughness(r, seed, origin, start, end)
+}
+
 /// The road profile over a whole viaduct (approach, spans, departure), ready to evaluate.
 #[derive(Clone, Debug)]
 pub struct RoadProfile {
     segments: Vec<Segment>,
     extra: Option<Table>,
     n_max: Option<f64>,
+    /// The roughness the segments were realized with, to realize a longer approach or
+    /// departure ([`RoadProfile::covering`]).
+    roughness: Option<Roughness>,
 }
 
 /// Deterministic seed of segment `k` from the run's seed (SplitMix64 finalizer).
@@ -604,27 +624,53 @@ impl RoadProfile {
         let segments = bounds
             .into_iter()
             .enumerate()
-            .map(|(k, (start, end, hog))| {
-                let rough = roughness.filter(|_| end > start).map(|r| {
-                    let (seed, origin) = match r.joints {
-                        RoughnessJoints::Continuous => (r.seed, 0.0),
-                        RoughnessJoints::Independent => (segment_seed(r.seed, k as u64), start),
-                    };
-                    segment_roughness(r, seed, origin, start, end)
-                });
-                Segment {
-                    start,
-                    end,
-                    hog,
-                    rough,
-                }
+            .map(|(k, (start, end, hog))| Segment {
+                start,
+                end,
+                hog,
+                rough: roughness
+                    .filter(|_| end > start)
+                    .map(|r| segment_realization(r, k, start, start, end)),
             })
             .collect();
         Ok(RoadProfile {
             segments,
             extra: None,
             n_max: roughness.map(|r| r.n_max),
+            roughness: roughness.cloned(),
         })
+    }
+
+    /// The profile with its approach starting no later than `from` and its departure ending
+    /// no earlier than `to`, so that it reaches every tyre of a run that starts with its
+    /// vehicle's front axle at the start of the approach. Beyond the ends the road is flat and
+    /// smooth (zero elevation), so a tyre there would meet the roughness as a step of its whole
+    /// height when it reaches the road. The approach and departure keep their realization
+    /// (seed and origin: one road with the spans on a continuous road, their own on
+    /// independent joints), now sampled further; the spans are unchanged, and so is a smooth
+    /// road.
+    pub fn covering(mut self, from: f64, to: f64) -> RoadProfile {
+        let last = self.segments.len() - 1;
+        for (k, start, end) in [
+            (0, from.min(self.segments[0].start), self.segments[0].end),
+            (
+                last,
+                self.segments[last].start,
+                to.max(self.segments[last].end),
+            ),
+        ] {
+            let seg = &mut self.segments[k];
+            if (start, end) == (seg.start, seg.end) {
+                continue;
+            }
+            // The origin of an independent segment is where it started before.
+            let origin = seg.start;
+            seg.rough = (self.roughness.as_ref())
+                .filter(|_| end > start)
+                .map(|r| segment_realization(r, k, origin, start, end));
+            (seg.start, seg.end) = (start, end);
+        }
+        self
     }
 
     /// Add a global table (e.g. a measured profile read with [`Table::from_csv`]) on top.

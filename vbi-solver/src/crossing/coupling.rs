@@ -201,6 +201,9 @@ impl CoupledSystem {
             .map(|b| b.frequency_hz(1))
             .fold(f64::INFINITY, f64::min);
         let length = viaduct.bridge_length();
+        // Where any tyre is at the start or the end of its vehicle's run: the road must reach
+        // them all (`RoadProfile::covering`).
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
         let (mut members, mut tyre_member) = (Vec::with_capacity(vehicles.len()), Vec::new());
         let (mut dof, mut tyre) = (0, 0);
         let mut vehicle_fmax = 0.0f64;
@@ -244,6 +247,11 @@ impl CoupledSystem {
                     stop + SETTLE_PERIODS / bridge_f1.min(fv)
                 }
             };
+            // The front axle at the start and at the end (at the exit, or where the vehicle
+            // stops), and the tyres up to `rear` from it either way.
+            let moved = m.front(end_time);
+            lo = lo.min(m.start.min(moved) - rear);
+            hi = hi.max(m.start.max(moved) + rear);
             members.push(Member {
                 name: v.name.clone(),
                 dofs: dof..dof + v.ndof(),
@@ -265,7 +273,7 @@ impl CoupledSystem {
                 tyre_member,
             },
             viaduct,
-            profile,
+            profile: profile.covering(lo, hi),
             lane_offset_m: 0.0,
             contact: Contact::Linear,
             vehicle_fmax,

@@ -235,7 +235,9 @@ pub struct Case {
 /// new ones. The test `numerics_pin` holds the bits of one crossing with the version: a change
 /// that moves one fails it until the version is raised and the new bits pinned. Version 2: the
 /// step's fused multiply-adds and its `L D L^T` contact solve (round-off, about 1e-11).
-pub const NUMERICS_VERSION: u32 = 2;
+/// Version 3: a rough road reaches every tyre (`RoadProfile::covering`), where tyres behind
+/// the approach or beyond the departure stood on a flat road and met the roughness as a step.
+pub const NUMERICS_VERSION: u32 = 3;
 
 /// Most cases one study may have: the grid is held in memory (a million cases take about
 /// 360 MB and 9 s to build and validate), and a sweep keeps a few more copies of each case's

@@ -117,3 +117,52 @@ fn a_run_with_given_loads_off_the_mass_carries_a_warning() {
         own.warnings
     );
 }
+
+/// A rough road reaches every tyre over the whole run: on the default continuous road the
+/// elevation under any tyre, from where the rearmost starts (behind the front axle at the
+/// first support) to where the front ends (beyond the last support), changes from one 5 mm
+/// point to the next by no more than its slope allows. (A defect found by trying it: behind
+/// the approach and beyond the departure the road was flat, so each rear tyre met a step of
+/// some 5 mm of Class B roughness at the first support and each front tyre fell off one at
+/// the last, while the others were still on the spans: jolts of 18-30 kN in one step.)
+#[test]
+fn a_rough_road_reaches_every_tyre_without_a_step() {
+    use vbi_solver::bridge::profile::IsoClass;
+    for (approach, departure) in [(0.0, 0.0), (10.0, 5.0)] {
+        let s = Scenario {
+            vehicle: "sa5".into(),
+            spans: 2,
+            span_length_m: 20.0,
+            roughness: Some(IsoClass::B),
+            approach_m: approach,
+            departure_m: departure,
+            ..Scenario::default()
+        };
+        let sys = s.system().unwrap();
+        let rear = (sys.vehicle.tyres.iter().map(|t| t.offset_m)).fold(0.0, f64::max);
+        assert!(
+            rear > 10.0,
+            "a semi-trailer: its rear axle {rear} m behind the front"
+        );
+        let (from, to) = (-approach - rear, 40.0 + departure + rear);
+        let dx = 0.005;
+        let n = ((to - from) / dx) as usize;
+        let xs = (0..=n).map(|i| from + i as f64 * dx);
+        let road: Vec<(f64, f64)> = xs.map(|x| sys.profile.eval(x)).collect();
+        // Each 5 mm change bounded by the steepest slope anywhere on the road (the sampled
+        // road is piecewise linear between 20 mm points, its slope interpolated likewise, so
+        // a cell's secant can exceed the slopes at its ends but not the largest one), with 10 %
+        // to spare: a step of the roughness height, millimetres, is some 20 times that.
+        let steepest = road.iter().map(|r| r.1.abs()).fold(0.0, f64::max);
+        let allowed = 1.1 * dx * steepest;
+        let worst = (road.windows(2))
+            .map(|w| (w[1].0 - w[0].0).abs() / allowed)
+            .fold(0.0, f64::max);
+        assert!(
+            worst <= 1.0,
+            "approach {approach} m: a jump {worst} times what the slope allows"
+        );
+        // Rough all the way: the road under the rearmost tyre at the start is not flat.
+        assert!(sys.profile.eval(from + 0.01).0 != 0.0);
+    }
+}
