@@ -799,3 +799,42 @@ fn a_span_the_truck_flies_over_is_flagged_and_one_it_lands_on_is_not() {
     let default = Scenario::default().run(false).unwrap();
     assert!(default.warnings.is_empty(), "{:?}", default.warnings);
 }
+
+/// A tyre's time in the air counts only while its vehicle is integrated: a vehicle whose part
+/// of the run has ended stays as it was (docs/concepts.md), and a tyre it left in the air is
+/// not in flight for the rest of the run. (A defect found by trying it: the first SA5 of a
+/// platoon of three on a Class E road, its part ended at 1.3 s of a 3.0 s run, reported a
+/// tyre 2.1 s in the air.)
+#[test]
+fn a_vehicle_whose_part_has_ended_adds_no_time_in_the_air() {
+    let s = Scenario {
+        vehicle: "sa5".into(),
+        spans: 1,
+        span_length_m: 20.0,
+        speed_kmh: 90.0,
+        platoon: Some(vbi_solver::crossing::scenario::Platoon {
+            vehicles: 3,
+            gap_m: 8.0,
+        }),
+        roughness: Some(IsoClass::E),
+        contact: Contact::Separating,
+        ..Scenario::default()
+    };
+    let sys = s.system().unwrap();
+    let run = s.run(false).unwrap();
+    let mut flew = false;
+    for (i, t) in run.crossing.tyres.iter().enumerate() {
+        let air = t
+            .time_in_air_s
+            .expect("separating tyres report their time in the air");
+        flew |= air > 0.0;
+        // Within its vehicle's part of the run, to a step.
+        let end = sys.traffic.member_of(i).end_time;
+        assert!(
+            air <= end + run.crossing.dt,
+            "tyre {i} ({}): {air} s in the air, its vehicle integrated for {end} s",
+            t.axle
+        );
+    }
+    assert!(flew, "the case has tyres in the air");
+}

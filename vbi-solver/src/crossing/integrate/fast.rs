@@ -940,11 +940,16 @@ impl FastStepper<'_> {
         }
     }
 
-    /// Add `dt` to the time in the air of every tyre in the air.
+    /// Add `dt` to the time in the air of every tyre in the air whose vehicle is still
+    /// integrated: a vehicle whose part of the run has ended stays as it was, and a tyre it
+    /// left in the air is not flying for the rest of the run.
     fn add_air_time(&mut self, dt: f64) {
-        for (t, &a) in self.st.air_time.iter_mut().zip(&self.st.airborne) {
-            if a {
-                *t += dt;
+        for u in self.units.iter().filter(|u| u.live) {
+            for i in u.tyres.clone() {
+                let oi = self.order[i];
+                if self.st.airborne[oi] {
+                    self.st.air_time[oi] += dt;
+                }
             }
         }
     }
