@@ -68,6 +68,30 @@ fn tex_text(s: &str) -> String {
         .replace('#', "\\#")
 }
 
+/// A unit (`kg m^2`, `m/s^2`) in LaTeX text mode: a power is a superscript in math mode
+/// (`kg m$^{2}$`), since `^` in text mode stops TeX.
+fn tex_unit(s: &str) -> String {
+    let mut out = String::new();
+    let mut chars = s.chars().peekable();
+    while let Some(c) = chars.next() {
+        if c == '^' {
+            let mut power = String::new();
+            while let Some(&d) = chars.peek() {
+                if d.is_ascii_digit() || (d == '-' && power.is_empty()) {
+                    power.push(d);
+                    chars.next();
+                } else {
+                    break;
+                }
+            }
+            out += &format!("$^{{{power}}}$");
+        } else {
+            out += &tex_text(&c.to_string());
+        }
+    }
+    out
+}
+
 fn md_text(s: &str) -> String {
     s.replace('|', "\\|")
 }
@@ -110,10 +134,20 @@ fn num(v: f64) -> String {
 ///
 /// The output is deterministic (a test regenerates `docs/vehicles/*.md` and compares).
 pub fn equations_document(d: &Derivation, format: Format) -> String {
-    let names: LatexNames = d
-        .parameters
-        .iter()
-        .map(|p| (p.symbol, latex_symbol(&p.name, &p.latex)))
+    // Each parameter's symbol in the dynamicist's style, unless two would read alike (a named
+    // `k_s_front` and the front axle's own suspension stiffness both give `k_{s,front}`): those
+    // keep the engine's spellings, which differ. The parameter table prints the same symbols.
+    let styled: Vec<String> = (d.parameters.iter())
+        .map(|p| latex_symbol(&p.name, &p.latex))
+        .collect();
+    let symbols: Vec<String> = (d.parameters.iter().zip(&styled))
+        .map(|(p, s)| match styled.iter().filter(|t| *t == s).count() {
+            1 => s.clone(),
+            _ => p.latex.clone(),
+        })
+        .collect();
+    let names: LatexNames = (d.parameters.iter().zip(&symbols))
+        .map(|(p, s)| (p.symbol, s.clone()))
         .collect();
     let pr = Printer::latex(&d.arena, &names);
     let md = format == Format::Markdown;
@@ -182,13 +216,13 @@ pub fn equations_document(d: &Derivation, format: Format) -> String {
             o,
             "## Parameters\n\n| Name | Field | Symbol | Default | Unit |\n|:---|:---|:---|---:|:---|"
         );
-        for p in &d.parameters {
+        for (p, symbol) in d.parameters.iter().zip(&symbols) {
             let _ = writeln!(
                 o,
                 "| `{}` | `{}` | ${}$ | {} | {} |",
                 p.name,
                 param_field(&p.name),
-                p.latex,
+                symbol,
                 num(p.default),
                 text(p.si_unit)
             );
@@ -196,14 +230,14 @@ pub fn equations_document(d: &Derivation, format: Format) -> String {
         o.push('\n');
     } else {
         let _ = writeln!(o, "\\subsection*{{Parameters}}\n\\begin{{tabular}}{{llrl}}");
-        for p in &d.parameters {
+        for (p, symbol) in d.parameters.iter().zip(&symbols) {
             let _ = writeln!(
                 o,
                 "\\texttt{{{}}} & ${}$ & {} & {} \\\\",
                 tex_text(&p.name),
-                p.latex,
+                symbol,
                 num(p.default),
-                tex_text(p.si_unit)
+                tex_unit(p.si_unit)
             );
         }
         let _ = writeln!(o, "\\end{{tabular}}\n");
@@ -376,6 +410,45 @@ mod tests {
         assert_eq!(latex_symbol("m", ""), "m");
         assert_eq!(latex_symbol("tractor.mass", "M"), "M");
         assert_eq!(latex_symbol("mass_total", "X"), "X");
+    }
+
+    /// Two parameters never print alike: a named `k_s_front` and the front axle's own
+    /// suspension stiffness would both read `k_{s,front}` (a defect found by trying it:
+    /// `K_{1,1} = k_{s,front} + k_{s,front}` for 3e5 and 8e5 N/m), so both keep the engine's
+    /// spellings; the parameter table prints the symbols the equations use; a unit's power is a
+    /// superscript in math mode, which TeX's text mode needs.
+    #[test]
+    fn parameters_that_would_read_alike_keep_distinct_symbols() {
+        let v = crate::Vehicle::from_ron(
+            r#"Vehicle(name: "collide", gravity: 9.81, parameters: { "k_s_front": 8.0e5 },
+             units: [Unit(name: "body", mass: 12000.0, pitch_inertia: Some(40000.0))],
+             axles: [Axle(name: "front", unit: "body", x: 2.0, role: Steer, mass: Some(600.0),
+                       suspension: Some(SpringDamper(stiffness: 3.0e5, damping: 1.0e4)),
+                       tyre: SpringDamper(stiffness: 1.5e6)),
+                     Axle(name: "rear", unit: "body", x: -3.0, role: Drive, mass: Some(900.0),
+                       suspension: Some(SpringDamper(stiffness: "k_s_front", damping: 2.0e4)),
+                       tyre: SpringDamper(stiffness: 3.0e6))],
+             static_loads: Equilibrium)"#,
+        )
+        .unwrap();
+        let d = crate::derive(&v).unwrap();
+        let md = equations_document(&d, Format::Markdown);
+        let k11 = md.lines().find(|l| l.starts_with("K_{1,1} &=")).unwrap();
+        let terms: Vec<&str> = k11["K_{1,1} &=".len()..]
+            .trim_end_matches(" \\\\")
+            .split(" + ")
+            .map(str::trim)
+            .collect();
+        assert_eq!(terms.len(), 2, "{k11}");
+        assert_ne!(terms[0], terms[1], "{k11}");
+        for t in &terms {
+            assert!(
+                md.contains(&format!("| ${t}$ |")),
+                "{t} is not in the table:\n{md}"
+            );
+        }
+        let tex = equations_document(&d, Format::Latex);
+        assert!(tex.contains("m/s$^{2}$") && !tex.contains("m/s^2"), "{tex}");
     }
 
     #[test]
