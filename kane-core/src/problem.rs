@@ -287,6 +287,12 @@ pub enum Rule {
     },
     /// A name that is not an identifier (it would clash with dotted symbol names).
     BadName,
+    /// A vehicle name outside [`VEHICLE_NAME_CHARS`] or [`MAX_VEHICLE_NAME`] characters: it goes
+    /// into every output and into the comments and strings of generated code.
+    BadVehicleName {
+        /// The name given.
+        name: String,
+    },
     /// A parameter `g` while gravity is a literal: the parameter would silently not be gravity.
     ShadowsGravity,
     /// A unit, hitch or axle name used twice (they share one namespace: they name DOFs).
@@ -453,6 +459,22 @@ pub enum Rule {
     },
 }
 
+/// The characters a vehicle name may hold besides ASCII letters, digits and spaces: none that
+/// ends a comment or a string in a language code is generated for.
+pub const VEHICLE_NAME_CHARS: &str = "_-.()+,";
+
+/// Most characters of a vehicle name.
+pub const MAX_VEHICLE_NAME: usize = 64;
+
+/// Whether `name` is a usable vehicle name ([`VEHICLE_NAME_CHARS`], [`MAX_VEHICLE_NAME`]).
+pub fn is_vehicle_name(name: &str) -> bool {
+    (1..=MAX_VEHICLE_NAME).contains(&name.chars().count())
+        && name.trim() == name
+        && name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == ' ' || VEHICLE_NAME_CHARS.contains(c))
+}
+
 /// One broken rule at its place.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Problem {
@@ -480,6 +502,13 @@ impl fmt::Display for Problem {
                 f,
                 "{} name `{name}` must start with a letter or `_` and contain only letters, digits, `_` and `-`",
                 item.kind()
+            ),
+            Rule::BadVehicleName { name } => write!(
+                f,
+                "vehicle name `{}` must be 1 to {MAX_VEHICLE_NAME} characters: letters, digits, \
+                 spaces and `{VEHICLE_NAME_CHARS}` (it names the model in every output and in \
+                 generated code)",
+                name.escape_debug()
             ),
             Rule::ShadowsGravity => f.write_str(
                 "parameter `g` would shadow gravity: write `gravity: \"g\"` to make gravity that parameter, or rename it",

@@ -197,6 +197,14 @@ impl Vehicle {
             return Err(fail(c));
         }
 
+        if !crate::problem::is_vehicle_name(&v.name) {
+            c.report(
+                Place::field(Item::Vehicle, "name"),
+                Rule::BadVehicleName {
+                    name: v.name.clone(),
+                },
+            );
+        }
         // Names: identifiers, one namespace for units, hitches and axles.
         let items: Vec<Item> = v
             .units
