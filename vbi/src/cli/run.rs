@@ -781,13 +781,19 @@ fn run_and_print(args: &RunArgs) -> Result<(), CliError> {
              downward midspan deflection), each span"
         )?;
         writeln!(out, "span  DAF     DAF_defl  M_total_kNm  M_static_kNm")?;
+        // A DAF without a static response (a span no vehicle loads, which a warning names) is
+        // `-`, in the column's width, as the sections print theirs.
+        let ratio = |x: f64| match x.is_finite() {
+            true => format!("{x:.4}"),
+            false => format!("{:<6}", "-"),
+        };
         for r in &main.span_results {
             writeln!(
                 out,
-                "{:>4}  {:.4}  {:.4}    {:>11.1}  {:>12.1}",
+                "{:>4}  {}  {}    {:>11.1}  {:>12.1}",
                 r.index,
-                r.daf,
-                r.daf_deflection,
+                ratio(r.daf),
+                ratio(r.daf_deflection),
                 r.max_total_moment_nm / 1e3,
                 r.max_static_moment_nm / 1e3
             )?;

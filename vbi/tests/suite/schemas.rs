@@ -90,6 +90,27 @@ fn run_json_conforms_to_its_schema_and_drift_is_refused() {
     assert_refused(&s, &extra, "an undocumented key");
 }
 
+/// A span no vehicle loads has no static response, and so no DAF: `null` in the JSON (and a
+/// warning names it), which the schema admits. (A defect found by trying it: the schema said
+/// number, so such a document failed its own schema.)
+#[test]
+fn run_json_of_a_span_without_load_conforms_to_its_schema() {
+    let s = schema("run.schema.json");
+    let dir = super::support::tmpdir("parked");
+    let scenario = dir.join("park.ron");
+    std::fs::write(
+        &scenario,
+        "(spans: 2, span_length_m: 25.0, hog_mm: Some(0.0), \
+         traffic: Some([(vehicle: \"sa5\", start_m: 20.0, speed_kmh: 0.0)]))",
+    )
+    .unwrap();
+    let doc = vbi(&["run", "--scenario", scenario.to_str().unwrap(), "--json"]);
+    assert_conforms(&s, &doc, "a parked vehicle's run");
+    assert!(doc["spans"][1]["daf"].is_null(), "{}", doc["spans"][1]);
+    assert!(doc["spans"][0]["daf"].is_number());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 #[test]
 fn run_json_with_load_sharing_conforms_to_its_schema() {
     let s = schema("run.schema.json");
