@@ -656,6 +656,43 @@ mod tests {
         }
     }
 
+    /// Samples that do not run from the first support to the last are refused with their
+    /// own first and last positions, unrounded. (A defect found by trying it: a first `x_m`
+    /// of -1 read "sampled over 0..40 m, but the spans cover 0..40 m".)
+    #[test]
+    fn samples_off_the_supports_are_refused_with_their_positions() {
+        let span = Span {
+            length_m: 20.0,
+            mass_per_length: 1.0e4,
+            flexural_rigidity: 1.0e10,
+            modes: 1,
+            damping: crate::bridge::span::Damping::Ratio(0.0),
+        };
+        let file = |x: [f64; 3]| {
+            format!(
+                "frequency_hz,5\nx_m,phi_1\n{},0\n{},0.01\n{},0\n",
+                x[0], x[1], x[2]
+            )
+        };
+        for (x, want) in [
+            ([-1.0, 20.0, 40.0], "sampled over -1..40 m"),
+            ([0.5, 20.0, 40.0], "sampled over 0.5..40 m"),
+            ([0.0, 20.0, 39.999], "sampled over 0..39.999 m"),
+        ] {
+            let m = ModalFile::parse(&file(x)).unwrap();
+            let e = m
+                .viaduct(&[span.clone(), span.clone()], 0.0, 0.0)
+                .unwrap_err();
+            let text = format!("{e}");
+            assert!(
+                text.contains(want) && text.contains("cover 0..40 m"),
+                "{text}"
+            );
+        }
+        let m = ModalFile::parse(&file([0.0, 20.0, 40.0])).unwrap();
+        assert!(m.viaduct(&[span.clone(), span], 0.0, 0.0).is_ok());
+    }
+
     #[test]
     fn derivatives_of_a_parabola_are_exact() {
         // The three-point formulas are exact for quadratics on any grid.

@@ -220,11 +220,17 @@ impl Viaduct {
     ) -> Result<Viaduct, ViaductError> {
         let supports = check(spans, approach_m, departure_m)?;
         let length = *supports.last().unwrap();
-        if (shapes.length() - length).abs() > 1e-6 * length || shapes.x.first() != Some(&0.0) {
+        // The first and last sample positions, unrounded: a first x of -1 or 0.5, or a last of
+        // 39.999 on 40 m, must read as what it is.
+        let (first, last) = (
+            shapes.x.first().copied().unwrap_or(f64::NAN),
+            shapes.x.last().copied().unwrap_or(f64::NAN),
+        );
+        if first != 0.0 || (last - length).abs() > 1e-6 * length {
             return Err(ViaductError::Modal(format!(
-                "the shapes are sampled over 0..{} m, but the spans cover 0..{} m",
-                Sig(shapes.length()),
-                Sig(length)
+                "the shapes are sampled over {first}..{last} m (the first and last `x_m`), but \
+                 the spans cover 0..{length} m: the samples must start at the first support, \
+                 0, and end at the last"
             )));
         }
         if omega.len() != shapes.modes || zeta.len() != shapes.modes {
