@@ -255,13 +255,31 @@ fn print_header(
     if let Some(line) = deck_line(s, &viaduct_twist(s)?) {
         writeln!(out, "# deck: {line}")?;
     }
+    let said = |l: StaticLoads| match l {
+        StaticLoads::Given => "given (the model's axle loads)",
+        StaticLoads::Equilibrium => "from the vehicle's static equilibrium",
+    };
+    // With a traffic list, each vehicle's own loads (the scenario's vehicle does not run).
+    let loads = match &s.resolved()?.traffic {
+        Some(list) => {
+            let each: Vec<String> = (list.iter().enumerate())
+                .map(|(k, t)| {
+                    let l = t.static_loads.expect("resolved");
+                    let l = if l == StaticLoads::Given {
+                        "given"
+                    } else {
+                        "equilibrium"
+                    };
+                    format!("v{} {} {l}", k + 1, t.vehicle)
+                })
+                .collect();
+            format!("each vehicle's own ({})", each.join(", "))
+        }
+        None => said(s.resolved_static_loads()?).to_string(),
+    };
     writeln!(
         out,
-        "# static wheel loads {}; static response {}; time step {:.3e} s",
-        match s.resolved_static_loads()? {
-            StaticLoads::Given => "given (the model's axle loads)",
-            StaticLoads::Equilibrium => "from the vehicle's static equilibrium",
-        },
+        "# static wheel loads {loads}; static response {}; time step {:.3e} s",
         match s.static_method {
             StaticMethod::Exact => "exact (influence lines, mode acceleration)",
             StaticMethod::Modal => "modal (mode displacement)",

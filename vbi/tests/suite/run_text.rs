@@ -281,3 +281,30 @@ fn separating_tyres_print_their_time_in_the_air_as_the_json_gives_it() {
     }
     assert!(flew, "a tyre leaves the road: {text}");
 }
+
+/// With a traffic list the header states each vehicle's static loads, not those of the
+/// scenario's own `vehicle`, which does not run. (A defect found by trying it: a B-double on
+/// its given loads was headed "from the vehicle's static equilibrium", the choice of an
+/// unused `vehicle` file.)
+#[test]
+fn a_traffic_run_is_headed_with_each_vehicle_s_loads() {
+    let dir = super::support::tmpdir("traffic-loads");
+    let file = dir.join("t.ron");
+    std::fs::write(
+        &file,
+        "(spans: 1, span_length_m: 25.0, vehicle: \"sa6\", traffic: Some([\
+         (vehicle: \"b-double\", start_m: 0.0, speed_kmh: 80.0), \
+         (vehicle: \"quarter-car\", start_m: -30.0, speed_kmh: 80.0)]))",
+    )
+    .unwrap();
+    let out = vbi(&["run", "--scenario", file.to_str().unwrap()]);
+    let line = out
+        .lines()
+        .find(|l| l.contains("static wheel loads"))
+        .unwrap();
+    assert!(
+        line.contains("each vehicle's own (v1 b-double given, v2 quarter-car equilibrium)"),
+        "{line}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
