@@ -287,7 +287,7 @@ pub enum Rule {
     },
     /// A name that is not an identifier (it would clash with dotted symbol names).
     BadName,
-    /// A vehicle name outside [`VEHICLE_NAME_CHARS`] or [`MAX_VEHICLE_NAME`] characters: it goes
+    /// A vehicle name outside `VEHICLE_NAME_CHARS` or `MAX_VEHICLE_NAME` characters: it goes
     /// into every output and into the comments and strings of generated code.
     BadVehicleName {
         /// The name given.
