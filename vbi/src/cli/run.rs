@@ -264,13 +264,8 @@ fn print_header(
         Some(list) => {
             let each: Vec<String> = (list.iter().enumerate())
                 .map(|(k, t)| {
-                    let l = t.static_loads.expect("resolved");
-                    let l = if l == StaticLoads::Given {
-                        "given"
-                    } else {
-                        "equilibrium"
-                    };
-                    format!("v{} {} {l}", k + 1, t.vehicle)
+                    let l = format!("{:?}", t.static_loads.expect("resolved"));
+                    format!("v{} {} {}", k + 1, t.vehicle, l.to_lowercase())
                 })
                 .collect();
             format!("each vehicle's own ({})", each.join(", "))
@@ -721,26 +716,18 @@ fn run_and_print(args: &RunArgs) -> Result<(), CliError> {
         sharing,
         progress: CrossingProgress::default(),
     };
-    let history_error = |source: std::io::Error| {
-        // A history that could not be started is the file's own error, which names it.
-        if source
-            .get_ref()
-            .is_some_and(|e| e.is::<vbi_solver::files::FileError>())
-        {
-            let inner = source.into_inner().expect("checked: it has an inner error");
-            let file = inner
-                .downcast::<vbi_solver::files::FileError>()
-                .expect("checked: a FileError");
-            return CliError::File(*file);
-        }
-        match &args.history {
-            Some(p) => CliError::Write {
-                path: p.display().to_string(),
-                source,
+    // A history that could not be started is the file's own error, which names it.
+    let history_error =
+        |source: std::io::Error| match source.downcast::<vbi_solver::files::FileError>() {
+            Ok(file) => CliError::File(file),
+            Err(source) => match &args.history {
+                Some(p) => CliError::Write {
+                    path: p.display().to_string(),
+                    source,
+                },
+                None => CliError::Io(source),
             },
-            None => CliError::Io(source),
-        }
-    };
+        };
     let result = scenario
         .run_observed(&mut obs)
         .map_err(|e| match e {

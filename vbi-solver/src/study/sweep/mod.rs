@@ -340,6 +340,16 @@ fn case_id(
     study: &Study,
     digests: &mut FileDigests,
 ) -> Result<String, SweepError> {
+    Ok(computed_by(
+        &case_identity(&c.scenario, digests)?,
+        c,
+        m,
+        study,
+    ))
+}
+
+/// The identity of case `c` of `study`, whose [`case_identity`] is `what`, computed by `m`.
+fn computed_by(what: &str, c: &Case, m: Method, study: &Study) -> String {
     // A stock's bridge id is part of the identity: two bridges of one stock may be alike.
     let bridge = c
         .bridge_id
@@ -353,17 +363,15 @@ fn case_id(
     };
     // A checked step adds a column.
     let step = if study.check_step { " check_step" } else { "" };
-    Ok(stable_id(&format!(
-        "{} {m:?}{bridge}{sharing}{step}",
-        case_identity(&c.scenario, digests)?
-    )))
+    stable_id(&format!("{what} {m:?}{bridge}{sharing}{step}"))
 }
 
 /// How many of the rows of other cases (`foreign`: their identities, with their rows) are
 /// rows of `cases` computed in another way than `how` says: the identity of the case by
 /// another [`Method`]. Growing an axis changes the way (a spans axis's longest viaduct, a hog
 /// axis that superposes from three hogs), which the refusal should say rather than suggest an
-/// edited input. Only on the way to that refusal: it hashes every case once per way.
+/// edited input. Only on the way to that refusal: each case's scenario is written out once,
+/// and hashed once per way.
 fn computed_otherwise(
     cases: &[Case],
     how: &[Method],
@@ -375,11 +383,12 @@ fn computed_otherwise(
     let mut found = 0;
     let mut seen = HashSet::new();
     for (c, m) in cases.iter().zip(how) {
+        let what = case_identity(&c.scenario, digests)?;
         let ways = [Method::Superpose, Method::Direct]
             .into_iter()
             .chain((2..=longest.max(MAX_OLD_PREFIX)).map(Method::Prefix));
         for w in ways.filter(|w| w != m) {
-            let id = case_id(c, w, study, digests)?;
+            let id = computed_by(&what, c, w, study);
             if let Some(&rows) = foreign.get(&id)
                 && seen.insert(id)
             {
